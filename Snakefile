@@ -1,0 +1,26 @@
+# bearing-rqa: raw data -> model sweep, RQA cubes, sensitivity tables and the rendered report.
+# Default target: `rule all`. Single targets: see README ("Targets").
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+
+from bearingrqa.config import ConfigError, validate_config
+
+
+configfile: "config/config.yaml"
+
+
+try:
+    validate_config(config, Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.json")
+except ConfigError as err:
+    raise WorkflowError(str(err)) from None
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/tables.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        rules.tables.input,

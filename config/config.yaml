@@ -1,0 +1,141 @@
+# bearing-rqa default configuration: the embedded, laptop-sized reproduction.
+# Every parameter of ../shared/SPEC.md §1–§11, with units in the key names or comments.
+# Validated at start-up against workflow/schemas/config.schema.json.
+
+# Seed of everything random (virtual rig). Same config + seed => identical numbers.
+seed: 2309
+
+# §1 Bearing NTN 2309SK [Tables 6.6–6.8]
+bearing:
+  bore_mm: 45.0
+  outer_diameter_mm: 100.0
+  width_mm: 36.0
+  pitch_diameter_mm: 71.810          # d_m
+  ball_diameter_mm: 15.875           # D used by the model [Table 7.1]
+  catalogue_ball_diameter_mm: 15.870 # D of Table 6.6; Table 6.7's frequencies follow from it
+  contact_angle_deg: 15.52           # alpha (pressure angle)
+  balls_per_row: 13                  # two staggered rows => 26 balls
+  clearance_classes_um:              # radial internal clearance classes [Table 6.8], [low, high] µm
+    C2: [14.0, 27.0]
+    CN: [22.0, 39.0]
+    C3: [33.0, 52.0]
+    C4: [45.0, 65.0]
+
+# §2 The 2-DOF model [Ch. 5, Tables 7.1–7.2]
+model:
+  mass_kg: 1.0                       # m, shaft + inner ring
+  load_deflection_factor: 5.928e+10  # K, N/m^1.5 (= 1 874 580 N/mm^1.5)
+  contact_exponent: 1.5              # gamma, Hertz point contact
+  row2_clearance_ratio: 0.9          # c2 = ratio * RIC (odd balls); c1 = RIC (even balls)
+  force_x_N: 0.0
+  force_y_N: 50.0                    # external vertical load
+  waviness:
+    inner_amplitude_um: 0.4          # U_i
+    inner_count: 28                  # N_i, undulations on the inner ring
+    inner_phase_rad: 0.0
+    outer_amplitude_um: 0.28         # U_o
+    outer_count: 19                  # N_o
+    outer_phase_rad: 0.0
+  eccentricity:                      # rotating unbalance e [Table 7.2]; linear interpolation between speeds
+    speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
+    values_um: [0.35, 0.80, 0.71, 0.59, 0.65]
+  damping:                           # ASSUMPTION (the study gives no numbers, SPEC §2):
+    c0_Ns_per_m: 300.0               # c = c0 (1 - k_ric RIC/ric_ref) (1 + k_f (f_s - f_ref)/f_span)
+    k_ric: 0.5
+    k_f: 0.2
+    ric_ref_um: 50.0
+    speed_ref_hz: 30.0
+    speed_span_hz: 40.0
+  integration:
+    max_step_us: 10.0                # upper bound of the fixed RK4 step; an integer number fits one revolution
+    transient_s: 1.0                 # discarded before recording
+    revolutions: 100                 # recorded revolutions (= Poincaré points per RIC)
+    sensor_rate_hz: 1562.5           # acceleration output rate after anti-aliasing decimation
+  sweep:                             # §3 bifurcation sweep
+    ric_start_um: 0.5
+    ric_stop_um: 50.0
+    ric_step_um: 0.5
+    speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
+  orbits:                            # §3 Figs 7.7–7.14
+    speed_hz: 30.0
+    ric_um: [5.5, 16.0, 30.0, 48.0]
+
+# §4 Experiment data
+experiment:
+  manifest: null                     # path to a manifest CSV of real recordings; null => virtual rig
+  analysis_rate_hz: 1562.5           # recordings at other rates are resampled (polyphase) to this
+  default_fs_hz: 1562.5              # rate assumed when the manifest has no fs_hz column
+
+# §4 Virtual test rig (generated data, never measured)
+rig:
+  bearings: 10
+  ric_um: [8.0, 16.0, 25.0, 32.0, 40.0, 48.0]
+  speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
+  n_samples: 12000                   # samples per recording at fs_hz (config/full.yaml: 10 minutes)
+  fs_hz: 1562.5
+  mounted_ric_sd_um: 1.0             # mounted RIC = nominal + N(0, sd)
+  waviness_amplitude_spread: 0.30    # amplitudes x U(1 - s, 1 + s)
+  inner_count_range: [26, 30]        # N_i drawn uniformly from this range (inclusive)
+  outer_count_range: [17, 21]        # N_o
+  damping_sd: 0.1                    # damping x N(1, sd)
+  speed_jitter_sd: 0.005             # relative speed jitter, x N(1, sd)
+  noise_sd: 0.05                     # sensor noise, fraction of the signal's standard deviation
+  transfer:                          # housing transfer path: second-order resonance
+    resonance_hz: 450.0
+    damping_ratio: 0.2
+  temperature:
+    ambient_c: 22.0                  # outer-ring temperature at start
+    outer_rise_c_per_10hz: 1.5       # outer-ring warming per 10 Hz of speed
+    noise_sd_c: 0.02                 # thermistor noise
+    adc_noise_v: 0.0005              # divider voltage noise, V
+
+# §5 Temperature -> operating clearance [§6.4]
+thermal:
+  supply_voltage_V: 5.0              # V_in of the divider
+  divider_resistance_ohm: 10000.0    # R2
+  r0_ohm: 10000.0                    # thermistor resistance at T0
+  t0_K: 298.15
+  beta_K: 3455.0                     # B-parameter
+  expansion_per_K: 12.0e-6           # alpha, steel
+
+# §6 Preprocessing
+preprocessing:
+  zscore: true
+  lowpass_hz: 100.0
+  filter_order: 4                    # Butterworth, zero-phase sosfiltfilt
+  window_samples: 3000               # 1.92 s at 1562.5 Hz
+  window_step_samples: 3000          # = window => non-overlapping
+
+# §7 Embedding
+embedding:
+  mode: auto                         # auto: estimated per recording; fixed: the values below
+  tau: 8                             # samples (fixed mode, experiment)
+  m: 3                               # embedding dimension (fixed mode, experiment)
+  model_mode: fixed                  # model series: the study used tau = 5, m = 5 [Table 7.8]
+  model_tau: 5
+  model_m: 5
+  mi_bins: 16
+  max_tau: 50                        # samples searched for the first MI minimum
+  fnn_rtol: 10.0
+  fnn_atol: 2.0
+  fnn_fraction: 0.01                 # m = smallest dimension with FNN fraction below this
+  max_dim: 10
+
+# §8 Recurrence plot
+recurrence:
+  rate: 0.05                         # fixed recurrence rate RR
+  norm: max                          # max | euclidean
+  theiler: 1                         # Theiler window w (1: only the main diagonal excluded)
+
+# §9 RQA
+rqa:
+  l_min: 2
+  v_min: 2
+  entropy_normalisation: log_lines   # log_lines: / ln(N - l_min + 1); none
+  rpde_normalisation: t_max          # t_max (CRP Toolbox) | n (Little et al. 2007: ln of longest possible)
+  trans_denominator: triples         # triples: sum k(k-1) (Eq 4.38) | a2 (CRP Toolbox: sum of A^2)
+
+# §11 Sensitivity
+sensitivity:
+  normal_class: CN                   # the class whose range counts as a hit
+  middle_fit_clearances: 4           # fit (b) uses the middle 4 of the 6 clearances

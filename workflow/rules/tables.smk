@@ -1,0 +1,35 @@
+# Tables of the study that follow from its printed numbers: Table 6.7 and Tables 7.3-7.7.
+
+from bearingrqa.thermal import study_delta_t
+
+TABLE_SPEEDS = [speed_label(s) for s in sorted(study_delta_t()["speed_hz"].unique())]  # Tables 7.3-7.7
+
+
+rule table_6_7:
+    output:
+        csv="results/tables/table6_07_characteristic_frequencies.csv",
+        md="results/tables/table6_07_characteristic_frequencies.md",
+    log:
+        "logs/tables/table6_07.log",
+    conda:
+        ENV
+    script:
+        "../scripts/table_6_7.py"
+
+
+rule tables_7_3_to_7_7:
+    output:
+        csv=[f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.csv" for i, s in enumerate(TABLE_SPEEDS)],
+        md=[f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.md" for i, s in enumerate(TABLE_SPEEDS)],
+    log:
+        "logs/tables/table7_03-07.log",
+    conda:
+        ENV
+    script:
+        "../scripts/tables_7_3_to_7_7.py"
+
+
+rule tables:
+    input:
+        rules.table_6_7.output,
+        rules.tables_7_3_to_7_7.output,
