@@ -1,0 +1,95 @@
+"""Preprocessing of acceleration series [SPEC §6, thesis §7.3.1 Fig 7.15]: resampling, z-score, low-pass,
+windows. Model and experiment series take the same path."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+from scipy import signal as sps
+
+
+@dataclass(frozen=True)
+class Preprocessing:
+    """Settings of the preprocessing chain (Hz, samples)."""
+
+    analysis_rate_hz: float = 1562.5
+    zscore: bool = True
+    lowpass_hz: float | None = 100.0
+    filter_order: int = 4
+    window_samples: int = 3000
+    window_step_samples: int = 3000
+
+    @classmethod
+    def from_config(cls, config: dict[str, Any]) -> Preprocessing:
+        pre = config["preprocessing"]
+        return cls(
+            analysis_rate_hz=float(config["experiment"]["analysis_rate_hz"]),
+            zscore=bool(pre["zscore"]),
+            lowpass_hz=pre["lowpass_hz"],
+            filter_order=int(pre["filter_order"]),
+            window_samples=int(pre["window_samples"]),
+            window_step_samples=int(pre["window_step_samples"]),
+        )
+
+
+def resample_ratio(fs_in_hz: float, fs_out_hz: float, max_denominator: int = 10_000) -> tuple[int, int]:
+    """(up, down) integers with fs_out/fs_in = up/down, exact for rational rates such as 1562.5/20000 = 5/64."""
+    if fs_in_hz <= 0 or fs_out_hz <= 0:
+        raise ValueError(f"sampling rates must be positive, got {fs_in_hz} Hz -> {fs_out_hz} Hz")
+    ratio = Fraction(fs_out_hz / fs_in_hz).limit_denominator(max_denominator)
+    if abs(float(ratio) * fs_in_hz - fs_out_hz) > 1e-9 * fs_out_hz:
+        raise ValueError(f"cannot resample {fs_in_hz} Hz to {fs_out_hz} Hz by a rational factor")
+    return ratio.numerator, ratio.denominator
+
+
+def resample(series: np.ndarray, fs_in_hz: float, fs_out_hz: float) -> np.ndarray:
+    """Resample to ``fs_out_hz`` with scipy's polyphase anti-aliasing resampler (no sample dropping)."""
+    up, down = resample_ratio(fs_in_hz, fs_out_hz)
+    if up == down:
+        return np.asarray(series, dtype=float)
+    return sps.resample_poly(np.asarray(series, dtype=float), up, down)
+
+
+def zscore(series: np.ndarray) -> np.ndarray:
+    """(s − mean) / std; a constant series raises, since it carries no vibration."""
+    s = np.asarray(series, dtype=float)
+    sd = s.std()
+    if not sd > 0:
+        raise ValueError("cannot normalise a constant series (standard deviation 0)")
+    return (s - s.mean()) / sd
+
+
+def lowpass(series: np.ndarray, fs_hz: float, cutoff_hz: float, order: int = 4) -> np.ndarray:
+    """Zero-phase Butterworth low-pass (second-order sections, ``sosfiltfilt``)."""
+    if not 0 < cutoff_hz < fs_hz / 2:
+        raise ValueError(f"low-pass cut-off {cutoff_hz} Hz must lie in (0, {fs_hz / 2}) Hz")
+    sos = sps.butter(order, cutoff_hz, btype="lowpass", fs=fs_hz, output="sos")
+    return sps.sosfiltfilt(sos, np.asarray(series, dtype=float))
+
+
+def n_windows(n_samples: int, window: int, step: int) -> int:
+    """Number of complete windows of ``window`` samples every ``step`` samples."""
+    return 0 if n_samples < window else 1 + (n_samples - window) // step
+
+
+def windows(series: np.ndarray, window: int, step: int) -> np.ndarray:
+    """Complete windows as a (n_windows, window) array (a copy); the incomplete tail is dropped."""
+    s = np.asarray(series, dtype=float)
+    count = n_windows(len(s), window, step)
+    if count == 0:
+        raise ValueError(f"series of {len(s)} samples is shorter than one window of {window} samples")
+    view = np.lib.stride_tricks.sliding_window_view(s, window)[::step]
+    return np.ascontiguousarray(view[:count])
+
+
+def preprocess(series: np.ndarray, fs_hz: float, settings: Preprocessing) -> np.ndarray:
+    """Resample to the analysis rate, z-score, low-pass and cut into windows: (n_windows, window_samples)."""
+    s = resample(series, fs_hz, settings.analysis_rate_hz)
+    if settings.zscore:
+        s = zscore(s)
+    if settings.lowpass_hz:
+        s = lowpass(s, settings.analysis_rate_hz, settings.lowpass_hz, settings.filter_order)
+    return windows(s, settings.window_samples, settings.window_step_samples)
