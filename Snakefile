@@ -18,9 +18,17 @@ except ConfigError as err:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/tables.smk"
+include: "workflow/rules/model.smk"
+include: "workflow/rules/rig.smk"
+include: "workflow/rules/experiment.smk"
 
 
 rule all:
     default_target: True
     input:
         rules.tables.input,
+        rules.bifurcation.input,
+        rules.orbits.input,
+        rules.experiment_cube.output,
+        rules.model_cube.output,
+        rules.validate.output,

@@ -120,6 +120,7 @@ embedding:
   fnn_atol: 2.0
   fnn_fraction: 0.01                 # m = smallest dimension with FNN fraction below this
   max_dim: 10
+  estimate_max_samples: 12000       # auto mode: τ and m from the first samples of the filtered recording
 
 # §8 Recurrence plot
 recurrence:

@@ -65,7 +65,80 @@ def write_cube(ds: xr.Dataset, path: str | os.PathLike) -> None:
         raise
 
 
+def write_json(data: dict[str, Any], path: str | os.PathLike) -> None:
+    """Write a JSON document atomically (NaN allowed, as JSON's ``NaN``)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=".json.part", dir=path.parent)
+    with os.fdopen(fd, "w") as fh:
+        json.dump(data, fh, indent=1, default=str)
+    os.replace(tmp, path)
+
+
 def read_cube(path: str | os.PathLike) -> xr.Dataset:
     """Load a cube fully into memory and close the file."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+EXPERIMENT_DIMS = ("bearing", "ric", "speed", "window")
+PER_RECORDING = ("mounted_ric_um", "operating_ric_um", "delta_t_c", "delta_ric_um", "tau", "m")
+PER_RECORDING_UNITS = {"mounted_ric_um": "µm", "operating_ric_um": "µm", "delta_t_c": "°C", "delta_ric_um": "µm",
+                       "tau": "samples", "m": "1"}
+
+
+def experiment_cube(records: list[tuple[dict[str, Any], xr.Dataset]]) -> xr.Dataset:
+    """Gather per-recording RQA datasets into the cube (bearing × ric × speed × window) of SPEC §10.
+
+    ``records``: (summary, rqa) pairs, the summary holding bearing, ric_um, speed_hz, mounted/operating
+    clearance, ΔT, ΔRIC; the RQA dataset holding one variable per quantifier over ``window`` and attrs τ, m.
+    Recordings absent from the plan and windows beyond a recording's length are NaN.
+    """
+    import numpy as np
+
+    if not records:
+        raise ValueError("no recordings to gather")
+    bearings = sorted({s["bearing"] for s, _ in records})
+    rics = sorted({float(s["ric_um"]) for s, _ in records})
+    speeds = sorted({float(s["speed_hz"]) for s, _ in records})
+    n_win = max(ds.sizes["window"] for _, ds in records)
+    names = [v for v in records[0][1].data_vars]
+    shape4 = (len(bearings), len(rics), len(speeds), n_win)
+    data = {name: np.full(shape4, np.nan) for name in names}
+    per_rec = {name: np.full(shape4[:3], np.nan) for name in PER_RECORDING}
+    n_windows = np.zeros(shape4[:3], dtype=np.int32)
+    for summary, ds in records:
+        idx = (bearings.index(summary["bearing"]), rics.index(float(summary["ric_um"])),
+               speeds.index(float(summary["speed_hz"])))
+        k = ds.sizes["window"]
+        for name in names:
+            data[name][idx][:k] = ds[name].values
+        n_windows[idx] = k
+        for name in PER_RECORDING:
+            per_rec[name][idx] = float(ds.attrs[name]) if name in ("tau", "m") else float(summary[name])
+    first = records[0][1]
+    variables = {name: (EXPERIMENT_DIMS, data[name], dict(first[name].attrs)) for name in names}
+    variables.update({name: (EXPERIMENT_DIMS[:3], per_rec[name], {"units": PER_RECORDING_UNITS[name]})
+                      for name in PER_RECORDING})
+    variables["n_windows"] = (EXPERIMENT_DIMS[:3], n_windows, {"units": "1"})
+    cube = xr.Dataset(
+        variables,
+        coords={
+            "bearing": ("bearing", bearings),
+            "ric": ("ric", rics, {"units": "µm", "long_name": "nominal radial internal clearance"}),
+            "speed": ("speed", speeds, {"units": "Hz", "long_name": "shaft speed"}),
+            "window": ("window", np.arange(n_win), {"long_name": "window index within the recording"}),
+        },
+    )
+    cube.attrs.update({k: v for k, v in first.attrs.items() if k.startswith("rqa_")})
+    return cube
+
+
+def model_cube(per_speed: list[xr.Dataset]) -> xr.Dataset:
+    """Concatenate per-speed model RQA (speed × ric × window) into the cube (ric × speed × window);
+    speeds with fewer windows are NaN-padded."""
+    cube = xr.concat(per_speed, dim="speed", join="outer", combine_attrs="override")
+    cube = cube.transpose("ric", "speed", "window")
+    cube["speed"].attrs.update({"units": "Hz", "long_name": "shaft speed"})
+    cube["ric"].attrs.update({"units": "µm", "long_name": "radial internal clearance"})
+    return cube

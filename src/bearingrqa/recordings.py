@@ -15,7 +15,7 @@ import pandas as pd
 REQUIRED_COLUMNS = ("time_s", "acc_vertical")
 OPTIONAL_COLUMNS = ("acc_horizontal", "v_ir", "v_or")
 MANIFEST_REQUIRED = ("bearing", "ric_um", "speed_hz", "path")
-MANIFEST_NUMERIC = ("ric_um", "speed_hz", "fs_hz")
+MANIFEST_NUMERIC = ("ric_um", "speed_hz", "fs_hz", "mounted_ric_um")
 RATE_TOLERANCE = 5e-3  # relative disagreement allowed between the manifest's fs_hz and the time column
 
 
@@ -96,6 +96,9 @@ def read_manifest(path: str | Path, default_fs_hz: float = 1562.5) -> pd.DataFra
     if "fs_hz" not in frame.columns:
         frame["fs_hz"] = str(default_fs_hz)
     frame["fs_hz"] = frame["fs_hz"].fillna(str(default_fs_hz))
+    if "mounted_ric_um" not in frame.columns:  # measured mounted clearance; default: the nominal one
+        frame["mounted_ric_um"] = frame["ric_um"]
+    frame["mounted_ric_um"] = frame["mounted_ric_um"].fillna(frame["ric_um"])
     for column in MANIFEST_NUMERIC:
         values = _numeric_column(frame, column, path)
         nonpositive = np.flatnonzero(values <= 0)
@@ -121,6 +124,16 @@ def read_manifest(path: str | Path, default_fs_hz: float = 1562.5) -> pd.DataFra
         raise RecordingError(path, f"listed file {frame['path'].iloc[absent[0]]} does not exist", "path",
                              absent[0] + 2)
     return frame.reset_index(drop=True)
+
+
+def manifest_row(path: str | Path, bearing: str, ric_um: float, speed_hz: float) -> dict:
+    """The manifest row of one recording (checked manifest), as a dict."""
+    frame = read_manifest(path)
+    hit = frame[(frame["bearing"] == bearing) & (frame["ric_um"] == float(ric_um))
+                & (frame["speed_hz"] == float(speed_hz))]
+    if len(hit) != 1:
+        raise RecordingError(path, f"no row for bearing {bearing}, ric_um {ric_um:g}, speed_hz {speed_hz:g}")
+    return hit.iloc[0].to_dict()
 
 
 def read_recording(

@@ -85,11 +85,16 @@ def windows(series: np.ndarray, window: int, step: int) -> np.ndarray:
     return np.ascontiguousarray(view[:count])
 
 
-def preprocess(series: np.ndarray, fs_hz: float, settings: Preprocessing) -> np.ndarray:
-    """Resample to the analysis rate, z-score, low-pass and cut into windows: (n_windows, window_samples)."""
+def condition(series: np.ndarray, fs_hz: float, settings: Preprocessing) -> np.ndarray:
+    """Resample to the analysis rate, z-score and low-pass: the continuous series the windows are cut from."""
     s = resample(series, fs_hz, settings.analysis_rate_hz)
     if settings.zscore:
         s = zscore(s)
     if settings.lowpass_hz:
         s = lowpass(s, settings.analysis_rate_hz, settings.lowpass_hz, settings.filter_order)
-    return windows(s, settings.window_samples, settings.window_step_samples)
+    return s
+
+
+def preprocess(series: np.ndarray, fs_hz: float, settings: Preprocessing) -> np.ndarray:
+    """:func:`condition`, then cut into windows: (n_windows, window_samples)."""
+    return windows(condition(series, fs_hz, settings), settings.window_samples, settings.window_step_samples)

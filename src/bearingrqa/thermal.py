@@ -109,3 +109,31 @@ def clearance_reduction_tables(pitch_diameter_mm: float, expansion_per_k: float)
     table = study_delta_t()
     table["delta_ric_um"] = clearance_reduction_um(table["delta_t_c"], pitch_diameter_mm, expansion_per_k)
     return table
+
+
+def operating_clearance(
+    mounted_ric_um: float,
+    v_ir: np.ndarray | None,
+    v_or: np.ndarray | None,
+    thermal_cfg: dict[str, Any],
+    pitch_diameter_mm: float,
+) -> dict[str, float | str]:
+    """ΔT (°C), ΔRIC (µm) and operating clearance = mounted − ΔRIC (µm) of one recording.
+
+    Without thermistor voltages the operating clearance is the mounted one, and ``thermal_basis`` says so.
+    """
+    if v_ir is None or v_or is None:
+        return {
+            "delta_t_c": float("nan"),
+            "delta_ric_um": 0.0,
+            "operating_ric_um": float(mounted_ric_um),
+            "thermal_basis": "no temperatures recorded: operating clearance = mounted clearance",
+        }
+    delta_t = ring_temperature_difference(v_ir, v_or, Thermistor.from_config(thermal_cfg))
+    delta_ric = float(clearance_reduction_um(delta_t, pitch_diameter_mm, thermal_cfg["expansion_per_K"]))
+    return {
+        "delta_t_c": delta_t,
+        "delta_ric_um": delta_ric,
+        "operating_ric_um": float(mounted_ric_um) - delta_ric,
+        "thermal_basis": "thermistors: operating clearance = mounted - alpha dT d_m",
+    }

@@ -1,0 +1,18 @@
+# Small configuration for tests and quick checks (merged over config/config.yaml with --configfile).
+rig:
+  bearings: 2
+  ric_um: [8.0, 32.0, 48.0]
+  speeds_hz: [30.0]
+  n_samples: 6000
+model:
+  integration:
+    transient_s: 0.3
+    revolutions: 60
+  sweep:
+    ric_start_um: 5.0
+    ric_stop_um: 45.0
+    ric_step_um: 20.0
+    speeds_hz: [30.0]
+  orbits:
+    speed_hz: 30.0
+    ric_um: [5.5, 30.0]

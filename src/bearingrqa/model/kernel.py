@@ -1,0 +1,181 @@
+"""Numba kernels: the right-hand side of SPEC §2 and a fixed-step RK4 integrator.
+
+Trigonometry is done with rotating phasors. Every angle the right-hand side needs is
+``A_j + ω t`` with a per-ball constant ``A_j`` and one of four frequencies:
+
+* ``θ_c = ω_c t``                 (ball angles ψ_j = 2πj/n + θ_c),
+* ``θ_o = N_o ω_c t``             (outer-ring waviness, sin(N_o ψ_j + φ_o)),
+* ``θ_i = N_i (ω_c − ω_s) t``     (inner-ring waviness, sin(N_i (ψ_j − ω_s t) + φ_i)),
+* ``θ_s = ω_s t``                 (unbalance).
+
+The kernel keeps (cos θ, sin θ) of each and advances it by half a step with the angle-addition
+formula (one complex multiplication); sin/cos of each ball angle then follow from the per-ball
+constants by angle addition too. No transcendental function is evaluated per step. The phasors
+are recomputed exactly from ``t = i h`` every ``resync_every`` steps (once per shaft revolution)
+so round-off cannot drift.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# phasor slots: 0 cage, 1 outer waviness, 2 inner waviness, 3 shaft
+_NPH = 4
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _accel(x, y, vx, vy, ph, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15):
+    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ) with phasors ``ph`` = [cos θ_k, sin θ_k]."""
+    m = prm[0]
+    stiff = prm[1]
+    gamma = prm[2]
+    uo = prm[3]
+    ui = prm[4]
+    cx = prm[5]
+    cy = prm[6]
+    fx = prm[7]
+    fy = prm[8]
+    unb = prm[9]          # m e ω_s²
+    cth = ph[0, 0]
+    sth = ph[0, 1]
+    co = ph[1, 0]
+    so = ph[1, 1]
+    ci = ph[2, 0]
+    si = ph[2, 1]
+    qx = 0.0
+    qy = 0.0
+    for j in range(ca.shape[0]):
+        spsi = sa[j] * cth + ca[j] * sth
+        cpsi = ca[j] * cth - sa[j] * sth
+        w_o = uo * (swo[j] * co + cwo[j] * so)
+        w_i = ui * (swi[j] * ci + cwi[j] * si)
+        d = x * spsi + y * cpsi - ccl[j] - w_i - w_o
+        if d > 0.0:
+            if fast15:
+                q = stiff * d * math.sqrt(d)
+            else:
+                q = stiff * d**gamma
+            qx += q * spsi
+            qy += q * cpsi
+    ax = (fx + unb * ph[3, 0] - cx * vx - qx) / m
+    ay = (fy + unb * ph[3, 1] - cy * vy - qy) / m
+    return ax, ay
+
+
+@njit(cache=True, inline="always")
+def _rotate(ph, rot, out):
+    for k in range(_NPH):
+        c = ph[k, 0] * rot[k, 0] - ph[k, 1] * rot[k, 1]
+        s = ph[k, 1] * rot[k, 0] + ph[k, 0] * rot[k, 1]
+        out[k, 0] = c
+        out[k, 1] = s
+
+
+@njit(cache=True)
+def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_steps, resync_every,
+                  p_start, p_every, n_p, taps, decim, s_start, n_s, d_start, d_stride, n_d):
+    """Fixed-step RK4 from t = 0 over ``n_steps`` steps of length ``h``.
+
+    Records, at step indices i (t = i h):
+      * Poincaré samples ``poinc[k]`` = (x, y, ẋ, ẏ, ẍ, ÿ) at i = p_start + k p_every, k < n_p;
+      * sensor samples ``sens[k]`` = FIR-filtered (ẍ, ÿ) centred at i = s_start + k decim, k < n_s
+        (zero-phase: taps[(L-1)/2] sits on the output instant), kept in a ring buffer of L samples;
+      * dense samples ``dense[k]`` = (x, y, ẋ, ẏ, ẍ, ÿ) at i = d_start + k d_stride, k < n_d.
+    The accelerations at step i are the first RK4 stage of step i, so recording costs no extra
+    right-hand-side evaluation. Requires s_start >= (L-1)/2 and n_steps large enough for every
+    requested sample (the Python wrapper guarantees both).
+    """
+    fast15 = prm[2] == 1.5
+    ph = np.empty((_NPH, 2))
+    ph_h = np.empty((_NPH, 2))
+    ph_1 = np.empty((_NPH, 2))
+    rot = np.empty((_NPH, 2))
+    for k in range(_NPH):
+        rot[k, 0] = math.cos(0.5 * h * omegas[k])
+        rot[k, 1] = math.sin(0.5 * h * omegas[k])
+    ntap = taps.shape[0]
+    half = (ntap - 1) // 2
+    bufx = np.zeros(ntap)
+    bufy = np.zeros(ntap)
+    poinc = np.full((n_p, 6), np.nan)
+    sens = np.full((n_s, 2), np.nan)
+    dense = np.full((n_d, 6), np.nan)
+    x = state0[0]
+    y = state0[1]
+    vx = state0[2]
+    vy = state0[3]
+    hh = 0.5 * h
+    for i in range(n_steps + 1):
+        if i % resync_every == 0:
+            t = i * h
+            for k in range(_NPH):
+                a = omegas[k] * t
+                ph[k, 0] = math.cos(a)
+                ph[k, 1] = math.sin(a)
+        ax1, ay1 = _accel(x, y, vx, vy, ph, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        # --- recording at t = i h
+        if n_p > 0 and i >= p_start and (i - p_start) % p_every == 0:
+            k = (i - p_start) // p_every
+            if k < n_p:
+                poinc[k, 0] = x
+                poinc[k, 1] = y
+                poinc[k, 2] = vx
+                poinc[k, 3] = vy
+                poinc[k, 4] = ax1
+                poinc[k, 5] = ay1
+        if n_d > 0 and i >= d_start and (i - d_start) % d_stride == 0:
+            k = (i - d_start) // d_stride
+            if k < n_d:
+                dense[k, 0] = x
+                dense[k, 1] = y
+                dense[k, 2] = vx
+                dense[k, 3] = vy
+                dense[k, 4] = ax1
+                dense[k, 5] = ay1
+        if n_s > 0:
+            slot = i % ntap
+            bufx[slot] = ax1
+            bufy[slot] = ay1
+            ic = i - half                       # output instant whose window just completed
+            if ic >= s_start and (ic - s_start) % decim == 0:
+                k = (ic - s_start) // decim
+                if k < n_s:
+                    accx = 0.0
+                    accy = 0.0
+                    for q in range(ntap):
+                        b = (i - q) % ntap
+                        accx += taps[q] * bufx[b]
+                        accy += taps[q] * bufy[b]
+                    sens[k, 0] = accx
+                    sens[k, 1] = accy
+        if i == n_steps:
+            break
+        # --- RK4 step from t to t + h
+        _rotate(ph, rot, ph_h)
+        _rotate(ph_h, rot, ph_1)
+        x2 = x + hh * vx
+        y2 = y + hh * vy
+        vx2 = vx + hh * ax1
+        vy2 = vy + hh * ay1
+        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        x3 = x + hh * vx2
+        y3 = y + hh * vy2
+        vx3 = vx + hh * ax2
+        vy3 = vy + hh * ay2
+        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        x4 = x + h * vx3
+        y4 = y + h * vy3
+        vx4 = vx + h * ax3
+        vy4 = vy + h * ay3
+        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        x += h / 6.0 * (vx + 2.0 * vx2 + 2.0 * vx3 + vx4)
+        y += h / 6.0 * (vy + 2.0 * vy2 + 2.0 * vy3 + vy4)
+        vx += h / 6.0 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4)
+        vy += h / 6.0 * (ay1 + 2.0 * ay2 + 2.0 * ay3 + ay4)
+        for k in range(_NPH):
+            ph[k, 0] = ph_1[k, 0]
+            ph[k, 1] = ph_1[k, 1]
+    return poinc, sens, dense

@@ -1,0 +1,108 @@
+"""Figures of the model branch: bifurcation diagrams (Figs 7.2–7.6), orbits and phase portraits
+(Figs 7.7–7.10), FFT and time series of y (Figs 7.11–7.14). Matplotlib Agg, axes labelled with units."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from bearingrqa.model.solver import SimulationResult  # noqa: E402
+
+UM = 1e6  # µm per metre
+
+
+def save_figure(fig, paths: Sequence[str | os.PathLike]) -> None:
+    """Save one figure to every path (PNG and PDF), creating folders, then close it."""
+    for p in paths:
+        Path(p).parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(p, dpi=150)
+    plt.close(fig)
+
+
+def bifurcation_figure(bif: xr.Dataset, speed_hz: float, figure_number: str | None = None):
+    """Two panels: RIC vs Poincaré points of ÿ (m/s²) and of y − ⟨y⟩ (µm), one speed."""
+    sel = bif.sel(speed=speed_hz)
+    ric = sel["ric"].values
+    ay = sel["poincare_acc_vertical"].values
+    y = sel["poincare_y"].values
+    y_dev = y - np.nanmean(y, axis=1, keepdims=True)
+    rr = np.repeat(ric[:, None], ay.shape[1], axis=1)
+    fig, axes = plt.subplots(2, 1, figsize=(7.5, 7.0), sharex=True, constrained_layout=True)
+    axes[0].scatter(rr.ravel(), ay.ravel(), s=0.6, color="k", linewidths=0)
+    axes[0].set_ylabel("vertical acceleration ÿ at t_tr + k/f_s (m/s²)")
+    axes[1].scatter(rr.ravel(), y_dev.ravel(), s=0.6, color="tab:blue", linewidths=0)
+    axes[1].set_ylabel("vertical displacement y − ⟨y⟩_RIC (µm)")
+    axes[1].set_xlabel("radial internal clearance RIC (µm)")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    title = f"Bifurcation diagram, f_s = {speed_hz:g} Hz (model; damping law is an assumption)"
+    if figure_number:
+        title = f"Fig. {figure_number}. " + title
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def orbit_figure(res: SimulationResult, figure_number: str | None = None, last_revolutions: int = 10):
+    """Orbit (x vs y, µm) and phase portrait (y vs ẏ) over the last revolutions, with all Poincaré points."""
+    t = res.dense_time
+    keep = t >= t[-1] - last_revolutions / res.params.speed_hz
+    x = res.dense_var("x")[keep] * UM
+    y = res.dense_var("y")[keep] * UM
+    vy = res.dense_var("vy")[keep] * 1e3
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.4), constrained_layout=True)
+    axes[0].plot(x, y, lw=0.3, color="k")
+    axes[0].set_xlabel("horizontal displacement x (µm)")
+    axes[0].set_ylabel("vertical displacement y (µm)")
+    axes[0].set_title(f"orbit (last {last_revolutions} revolutions)")
+    axes[1].plot(y, vy, lw=0.3, color="k")
+    axes[1].plot(res.poincare_var("y") * UM, res.poincare_var("vy") * 1e3, "o", ms=3, color="tab:red",
+                 label="Poincaré points (once per revolution)")
+    axes[1].set_xlabel("vertical displacement y (µm)")
+    axes[1].set_ylabel("vertical velocity ẏ (mm/s)")
+    axes[1].set_title(f"phase portrait (last {last_revolutions} revolutions)")
+    axes[1].legend(loc="upper right", fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    title = f"RIC = {res.params.ric_m * UM:g} µm, f_s = {res.params.speed_hz:g} Hz"
+    if figure_number:
+        title = f"Fig. {figure_number}. Orbit and phase plot, " + title
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def fft_figure(res: SimulationResult, figure_number: str | None = None, f_max_hz: float = 2000.0,
+               t_show_s: float = 0.2):
+    """Single-sided amplitude spectrum of y − mean (µm, Hann window) and a stretch of y(t)."""
+    y = res.dense_var("y") * UM
+    dt = res.dense_time[1] - res.dense_time[0]
+    win = np.hanning(y.size)
+    spec = np.abs(np.fft.rfft((y - y.mean()) * win)) * 2.0 / win.sum()
+    f = np.fft.rfftfreq(y.size, dt)
+    keep = f <= f_max_hz
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2), constrained_layout=True)
+    axes[0].plot(f[keep], spec[keep], lw=0.6, color="k")
+    axes[0].axvline(res.params.speed_hz, color="tab:red", lw=0.6, ls="--", label="f_s")
+    axes[0].set_xlabel("frequency (Hz)")
+    axes[0].set_ylabel("amplitude of y (µm)")
+    axes[0].set_title("FFT of y")
+    axes[0].legend(fontsize=8)
+    show = res.dense_time - res.dense_time[0] <= t_show_s
+    axes[1].plot(res.dense_time[show], y[show], lw=0.5, color="k")
+    axes[1].set_xlabel("time t (s)")
+    axes[1].set_ylabel("vertical displacement y (µm)")
+    axes[1].set_title("time series of y")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    title = f"RIC = {res.params.ric_m * UM:g} µm, f_s = {res.params.speed_hz:g} Hz"
+    if figure_number:
+        title = f"Fig. {figure_number}. FFT and time series, " + title
+    fig.suptitle(title, fontsize=10)
+    return fig

@@ -1,0 +1,145 @@
+"""Recurrence quantification analysis: RR and the 12 quantifiers of SPEC §9 from one recurrence matrix.
+
+A = R with the Theiler band |i − j| < w removed; N_rec = ΣA. Diagonal lines are counted in both
+triangles, vertical lines (and white vertical lines) in the columns of A. One numba pass over the
+bit-packed rows of A yields every histogram, the recurrence times and (A³)_ii by popcount of row-bitset
+intersections (never a dense A³). See docs/rqa.md for the definitions and the edge-case conventions:
+
+* a fraction of recurrence points (DET, LAM) with N_rec = 0 is NaN;
+* a statistic of an empty set of lines is 0 (L, TT, L_max, V_max, ENTR; SPEC: "L = 0 if none");
+* T1, T2, RPDE, CLS, TRANS with a zero denominator (nothing to average) are NaN;
+* a window containing NaN, or too short to embed, gives NaN for everything.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numba
+import numpy as np
+
+from bearingrqa import _rqa_kernels as K
+from bearingrqa.recurrence import NORMS, _check, n_pairs, pack_rows, theiler_mask
+
+QUANTIFIERS = ("RR", "DET", "L", "L_max", "ENTR", "LAM", "TT", "V_max", "T1", "T2", "RPDE", "CLS", "TRANS")
+OUTPUTS = (*QUANTIFIERS, "epsilon")
+
+_ENTR = {"log_lines": K.ENTR_LOG_LINES, "none": K.ENTR_NONE}
+_RPDE = {"t_max": K.RPDE_T_MAX, "n": K.RPDE_N}
+_TRANS = {"triples": K.TRANS_TRIPLES, "a2": K.TRANS_A2}
+
+
+@dataclass(frozen=True)
+class RQASettings:
+    """Everything that defines the numbers: config sections ``recurrence`` and ``rqa``.
+
+    ``entropy_normalisation``: ``log_lines`` (ENTR / ln(N − l_min + 1)) or ``none``;
+    ``rpde_normalisation``: ``t_max`` (H / ln t_max, CRP Toolbox) or ``n`` (H / ln(N − 2), the longest
+    white line a column can hold; Little et al. 2007); ``trans_denominator``: ``triples`` (Σ k(k − 1),
+    Eq 4.38) or ``a2`` (Σ(A²) = Σ k², CRP Toolbox).
+    """
+
+    rate: float = 0.05
+    norm: str = "max"
+    theiler: int = 1
+    l_min: int = 2
+    v_min: int = 2
+    entropy_normalisation: str = "log_lines"
+    rpde_normalisation: str = "t_max"
+    trans_denominator: str = "triples"
+
+    def __post_init__(self):
+        _check(self.rate, self.norm, self.theiler)
+        if self.l_min < 1 or self.v_min < 1:
+            raise ValueError("l_min and v_min must be >= 1")
+        for name, allowed in (("entropy_normalisation", _ENTR), ("rpde_normalisation", _RPDE),
+                              ("trans_denominator", _TRANS)):
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"{name} must be one of {sorted(allowed)}, not {getattr(self, name)!r}")
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> RQASettings:
+        """From the whole config (sections ``recurrence`` and ``rqa``)."""
+        rec = cfg.get("recurrence", {})
+        rq = cfg.get("rqa", {})
+        return cls(
+            rate=float(rec.get("rate", 0.05)),
+            norm=str(rec.get("norm", "max")),
+            theiler=int(rec.get("theiler", 1)),
+            l_min=int(rq.get("l_min", 2)),
+            v_min=int(rq.get("v_min", 2)),
+            entropy_normalisation=str(rq.get("entropy_normalisation", "log_lines")),
+            rpde_normalisation=str(rq.get("rpde_normalisation", "t_max")),
+            trans_denominator=str(rq.get("trans_denominator", "triples")),
+        )
+
+    def _codes(self) -> tuple[int, int, int, int, int, int]:
+        return (int(self.theiler), int(self.l_min), int(self.v_min), _ENTR[self.entropy_normalisation],
+                _RPDE[self.rpde_normalisation], _TRANS[self.trans_denominator])
+
+
+def settings_attrs(settings: RQASettings) -> dict[str, Any]:
+    """NetCDF-ready attributes recording the definitions used (prefix ``rqa_``)."""
+    attrs = {f"rqa_{k}": v for k, v in asdict(settings).items()}
+    attrs["rqa_threshold_method"] = "fixed recurrence rate, k-th smallest of N_all ordered pairs (SPEC 8)"
+    attrs["rqa_quantifiers"] = " ".join(QUANTIFIERS)
+    return attrs
+
+
+def rqa_from_matrix(matrix: np.ndarray, settings: RQASettings | None = None) -> dict[str, float]:
+    """The 13 values from a symmetric boolean recurrence matrix R (the Theiler band is removed here)."""
+    st = settings or RQASettings()
+    R = np.asarray(matrix, dtype=bool)
+    if R.ndim != 2 or R.shape[0] != R.shape[1] or not np.array_equal(R, R.T):
+        raise ValueError("rqa_from_matrix expects a square symmetric matrix")
+    N = R.shape[0]
+    w, l_min, v_min, entr, rpde, trans = st._codes()
+    out = np.empty(K.N_OUT)
+    n_all = n_pairs(N, w)
+    if n_all == 0:
+        out[:] = np.nan
+    else:
+        bits = pack_rows(R & theiler_mask(N, w))
+        K.quantify(bits, N, n_all, w, l_min, v_min, entr, rpde, trans, out)
+    return {name: float(out[i]) for i, name in enumerate(QUANTIFIERS)}
+
+
+def rqa_window(series_1d: np.ndarray, settings: RQASettings, tau: int, m: int) -> dict[str, float]:
+    """Embed (τ, m), threshold at the fixed rate, and return the 13 values plus ``epsilon``."""
+    s = np.ascontiguousarray(series_1d, dtype=float)
+    if s.ndim != 1:
+        raise ValueError("rqa_window expects a 1-D series")
+    out = np.empty(K.N_OUT)
+    w, l_min, v_min, entr, rpde, trans = settings._codes()
+    K.window_rqa(s, int(tau), int(m), NORMS[settings.norm], float(settings.rate), w, l_min, v_min, entr,
+                 rpde, trans, out)
+    return {name: float(out[i]) for i, name in enumerate(OUTPUTS)}
+
+
+def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
+                threads: int = 1) -> dict[str, np.ndarray]:
+    """:func:`rqa_window` for every row of ``windows_2d``; name -> (n_windows,) array.
+
+    Uses at most ``threads`` threads (numba's thread count is set for the call and restored after), so a
+    Snakemake rule with ``threads: t`` never oversubscribes. Rows with NaN give NaN.
+    """
+    win = np.ascontiguousarray(windows_2d, dtype=float)
+    if win.ndim != 2:
+        raise ValueError("rqa_windows expects a 2-D array (window, sample)")
+    w, l_min, v_min, entr, rpde, trans = settings._codes()
+    args = (int(tau), int(m), NORMS[settings.norm], float(settings.rate), w, l_min, v_min, entr, rpde, trans)
+    threads = max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS, win.shape[0] or 1))
+    if threads == 1:
+        out = np.empty((win.shape[0], K.N_OUT))
+        for i in range(win.shape[0]):
+            K.window_rqa(win[i], *args, out[i])
+    else:
+        previous = numba.get_num_threads()
+        numba.set_num_threads(threads)
+        try:
+            out = K.windows_rqa(win, *args)
+        finally:
+            numba.set_num_threads(previous)
+    return {name: out[:, i].copy() for i, name in enumerate(OUTPUTS)}

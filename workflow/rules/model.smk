@@ -1,0 +1,116 @@
+# Model branch of the DAG (SPEC §2–§3, thesis §7.2): clearance sweeps per speed, bifurcation
+# diagrams (Figs 7.2–7.6) and orbit / phase / FFT figures (Figs 7.7–7.14).
+# Targets: `snakemake -j2 bifurcation`, `snakemake -j2 orbits`.
+
+MODEL_SPEEDS = [speed_label(s) for s in config["model"]["sweep"]["speeds_hz"]]
+MODEL_ORBIT_RICS = [f"{r:g}" for r in config["model"]["orbits"]["ric_um"]]
+MODEL_BIF_FIGS = [f"results/figures/fig7_{2 + k:02d}_bifurcation_{s}Hz" for k, s in enumerate(MODEL_SPEEDS)]
+MODEL_ORBIT_FIGS = [f"results/figures/fig7_{7 + k:02d}_orbit_{r}um" for k, r in enumerate(MODEL_ORBIT_RICS)]
+MODEL_FFT_FIGS = [f"results/figures/fig7_{11 + k:02d}_fft_{r}um" for k, r in enumerate(MODEL_ORBIT_RICS)]
+
+
+rule simulate:
+    output:
+        "results/model/simulation_{speed}Hz.nc",
+    wildcard_constraints:
+        speed="[0-9]+(\.[0-9]+)?",
+    params:
+        model=config["model"],
+        bearing=config["bearing"],
+    log:
+        "logs/model/simulate_{speed}Hz.log",
+    threads: 1
+    conda:
+        ENV
+    script:
+        "../scripts/simulate.py"
+
+
+rule model_bifurcation:
+    input:
+        sims=expand("results/model/simulation_{speed}Hz.nc", speed=MODEL_SPEEDS),
+    output:
+        cube="results/model/bifurcation.nc",
+        png=[f"{f}.png" for f in MODEL_BIF_FIGS],
+        pdf=[f"{f}.pdf" for f in MODEL_BIF_FIGS],
+    log:
+        "logs/model/bifurcation.log",
+    conda:
+        ENV
+    script:
+        "../scripts/bifurcation.py"
+
+
+rule model_orbits:
+    output:
+        orbit_png=[f"{f}.png" for f in MODEL_ORBIT_FIGS],
+        orbit_pdf=[f"{f}.pdf" for f in MODEL_ORBIT_FIGS],
+        fft_png=[f"{f}.png" for f in MODEL_FFT_FIGS],
+        fft_pdf=[f"{f}.pdf" for f in MODEL_FFT_FIGS],
+    params:
+        model=config["model"],
+        bearing=config["bearing"],
+    log:
+        "logs/model/orbits.log",
+    threads: 1
+    conda:
+        ENV
+    script:
+        "../scripts/orbits.py"
+
+
+rule bifurcation:
+    input:
+        rules.model_bifurcation.output,
+
+
+rule orbits:
+    input:
+        rules.model_orbits.output,
+
+
+# Model series through the experiment's preprocessing and RQA (SPEC §6–§10) -> results/rqa/model.nc.
+rule model_windows:
+    input:
+        "results/model/simulation_{speed}Hz.nc",
+    output:
+        "results/model/windows_{speed}Hz.nc",
+    params:
+        preprocessing=config["preprocessing"],
+        embedding=config["embedding"],
+    log:
+        "logs/model/windows_{speed}Hz.log",
+    conda:
+        ENV
+    script:
+        "../scripts/model_windows.py"
+
+
+rule model_rqa:
+    input:
+        "results/model/windows_{speed}Hz.nc",
+    output:
+        "results/model/rqa_{speed}Hz.nc",
+    params:
+        recurrence=config["recurrence"],
+        rqa=config["rqa"],
+    threads: 1
+    log:
+        "logs/model/rqa_{speed}Hz.log",
+    conda:
+        ENV
+    script:
+        "../scripts/model_rqa.py"
+
+
+rule model_cube:
+    input:
+        expand("results/model/rqa_{speed}Hz.nc", speed=MODEL_SPEEDS),
+    output:
+        "results/rqa/model.nc",
+    log:
+        "logs/model/model_cube.log",
+    conda:
+        ENV
+    script:
+        "../scripts/model_cube.py"
