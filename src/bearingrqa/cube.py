@@ -65,16 +65,6 @@ def write_cube(ds: xr.Dataset, path: str | os.PathLike) -> None:
         raise
 
 
-def write_json(data: dict[str, Any], path: str | os.PathLike) -> None:
-    """Write a JSON document atomically (NaN allowed, as JSON's ``NaN``)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(suffix=".json.part", dir=path.parent)
-    with os.fdopen(fd, "w") as fh:
-        json.dump(data, fh, indent=1, default=str)
-    os.replace(tmp, path)
-
-
 def read_cube(path: str | os.PathLike) -> xr.Dataset:
     """Load a cube fully into memory and close the file."""
     with xr.open_dataset(path, engine="netcdf4") as ds:

@@ -21,4 +21,10 @@ def setup_rule_logging(log_path: str | Path | None, name: str = "bearingrqa") ->
         handler.setFormatter(fmt)
         root.addHandler(handler)
     logging.captureWarnings(True)
-    return logging.getLogger(name if name.startswith("bearingrqa") else f"bearingrqa.{name}")
+    logger = logging.getLogger(name if name.startswith("bearingrqa") else f"bearingrqa.{name}")
+
+    def log_uncaught(exc_type, exc, tb):  # the error that stops a job also lands in its log file
+        logger.error("%s: %s", exc_type.__name__, exc, exc_info=(exc_type, exc, tb))
+
+    sys.excepthook = log_uncaught
+    return logger

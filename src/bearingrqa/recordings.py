@@ -16,6 +16,7 @@ REQUIRED_COLUMNS = ("time_s", "acc_vertical")
 OPTIONAL_COLUMNS = ("acc_horizontal", "v_ir", "v_or")
 MANIFEST_REQUIRED = ("bearing", "ric_um", "speed_hz", "path")
 MANIFEST_NUMERIC = ("ric_um", "speed_hz", "fs_hz", "mounted_ric_um")
+TRUTH_PREFIX = "true_"  # manifest columns holding a generated recording's true parameters
 RATE_TOLERANCE = 5e-3  # relative disagreement allowed between the manifest's fs_hz and the time column
 
 
@@ -65,6 +66,19 @@ def _numeric_column(frame: pd.DataFrame, column: str, path: Path, *, finite: boo
             shown = "empty" if pd.isna(raw.iloc[row]) else repr(raw.iloc[row])
             raise RecordingError(path, f"value is {shown}: NaN, inf and empty cells are not allowed", column, row + 2)
     return values
+
+
+def _read_numeric_csv(path: Path) -> pd.DataFrame | None:
+    """Fast path: the whole file parsed as finite floats by pandas' C parser, or None if any cell is not
+    (then :func:`_read_text_csv` finds and names the bad cell)."""
+    try:
+        frame = pd.read_csv(path, dtype=float, skipinitialspace=True)
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError, FileNotFoundError):
+        return None
+    if frame.empty or not np.isfinite(frame.to_numpy()).all():
+        return None
+    frame.columns = [str(c).strip() for c in frame.columns]
+    return frame
 
 
 def _read_text_csv(path: Path) -> pd.DataFrame:
@@ -151,7 +165,8 @@ def read_recording(
     thermistor voltages to (0, V_in).
     """
     path = Path(path)
-    frame = _read_text_csv(path)
+    fast = _read_numeric_csv(path)
+    frame = _read_text_csv(path) if fast is None else fast
     missing = [c for c in REQUIRED_COLUMNS if c not in frame.columns]
     if missing:
         raise RecordingError(path, f"missing required column(s) {missing}", missing[0])
@@ -163,7 +178,10 @@ def read_recording(
     if ("v_ir" in frame.columns) != ("v_or" in frame.columns):
         lone = "v_ir" if "v_ir" in frame.columns else "v_or"
         raise RecordingError(path, "thermistor voltages come in pairs: give both v_ir and v_or or neither", lone)
-    columns = {c: _numeric_column(frame, c, path) for c in frame.columns}
+    if fast is None:
+        columns = {c: _numeric_column(frame, c, path) for c in frame.columns}
+    else:
+        columns = {c: frame[c].to_numpy(dtype=float) for c in frame.columns}
     time = columns["time_s"]
     steps = np.diff(time)
     nonincreasing = np.flatnonzero(steps <= 0)

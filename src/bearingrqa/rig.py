@@ -20,10 +20,10 @@ import pandas as pd
 from scipy import signal as sps
 
 from bearingrqa.model import ModelParams, simulate
+from bearingrqa.recordings import TRUTH_PREFIX
 from bearingrqa.thermal import Thermistor, clearance_reduction_um, study_delta_t_at
 
 DATA_SOURCE = "virtual-rig"
-TRUTH_PREFIX = "true_"
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,9 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
-from scipy import signal as sps
+
+# scipy.signal is imported inside the functions that filter: it costs ~0.5 s, and the many small
+# validation jobs only need n_windows.
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,8 @@ def resample_ratio(fs_in_hz: float, fs_out_hz: float, max_denominator: int = 10_
 
 def resample(series: np.ndarray, fs_in_hz: float, fs_out_hz: float) -> np.ndarray:
     """Resample to ``fs_out_hz`` with scipy's polyphase anti-aliasing resampler (no sample dropping)."""
+    from scipy import signal as sps
+
     up, down = resample_ratio(fs_in_hz, fs_out_hz)
     if up == down:
         return np.asarray(series, dtype=float)
@@ -64,6 +68,8 @@ def zscore(series: np.ndarray) -> np.ndarray:
 
 def lowpass(series: np.ndarray, fs_hz: float, cutoff_hz: float, order: int = 4) -> np.ndarray:
     """Zero-phase Butterworth low-pass (second-order sections, ``sosfiltfilt``)."""
+    from scipy import signal as sps
+
     if not 0 < cutoff_hz < fs_hz / 2:
         raise ValueError(f"low-pass cut-off {cutoff_hz} Hz must lie in (0, {fs_hz / 2}) Hz")
     sos = sps.butter(order, cutoff_hz, btype="lowpass", fs=fs_hz, output="sos")

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
+from bearingrqa.atomic import write_text
 from bearingrqa.bearing import BearingGeometry, characteristic_frequencies
 from bearingrqa.thermal import clearance_reduction_tables
 
@@ -34,14 +34,6 @@ def tables_7_3_to_7_7(bearing_cfg: dict[str, Any], thermal_cfg: dict[str, Any]) 
     return tables
 
 
-def _atomic_write_text(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".part")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-
-
 def write_table(
     df: pd.DataFrame, stem: str | os.PathLike, *, decimals: int = 3, caption: str = "", latex: bool = False
 ) -> list[Path]:
@@ -49,12 +41,12 @@ def write_table(
     if ``latex``. Returns the written paths."""
     stem = Path(stem)
     written = [stem.with_suffix(".csv"), stem.with_suffix(".md")]
-    _atomic_write_text(written[0], df.to_csv())
+    write_text(written[0], df.to_csv())
     markdown = df.to_markdown(floatfmt=f".{decimals}f")
-    _atomic_write_text(written[1], (f"{caption}\n\n" if caption else "") + markdown + "\n")
+    write_text(written[1], (f"{caption}\n\n" if caption else "") + markdown + "\n")
     if latex:
         written.append(stem.with_suffix(".tex"))
-        _atomic_write_text(
+        write_text(
             written[-1], df.to_latex(float_format=f"%.{decimals}f", caption=caption or None)
         )
     return written

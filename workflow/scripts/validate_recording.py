@@ -1,9 +1,8 @@
 """Rule validate_recording: check one recording against the schema; summarise it and its thermal state."""
 
-from bearingrqa.cube import write_json
+from bearingrqa.atomic import write_json
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.recordings import manifest_row, read_recording
-from bearingrqa.rig import TRUTH_PREFIX
+from bearingrqa.recordings import TRUTH_PREFIX, manifest_row, read_recording
 from bearingrqa.signal import n_windows
 from bearingrqa.thermal import operating_clearance
 
