@@ -10,6 +10,9 @@ from bearingrqa.config import ConfigError, validate_config
 configfile: "config/config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 try:
     validate_config(config, Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.json")
 except ConfigError as err:
@@ -21,6 +24,9 @@ include: "workflow/rules/tables.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/rig.smk"
 include: "workflow/rules/experiment.smk"
+include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
@@ -31,4 +37,9 @@ rule all:
         rules.orbits.input,
         rules.experiment_cube.output,
         rules.model_cube.output,
+        rules.sensitivity.output,
+        rules.sensitivity_figures.input,
         rules.validate.output,
+        rules.figures.input,
+        rules.table_4_1.output,
+        rules.report.input,

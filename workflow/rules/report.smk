@@ -1,0 +1,97 @@
+# The rendered report (SPEC §12): three notebooks executed with papermill (parameters injected from the config
+# and the input paths), converted to HTML, and an index linking them with the findings they checked.
+#   results/report/{model,experiment,sensitivity}.html (+ the executed .ipynb and a findings JSON each)
+#   results/report/index.html
+# Target: `snakemake -j2 report` (builds only what the notebooks read).
+# Needs: ENV, DATA_SOURCE (common.smk); MODEL_BIF_FIGS, MODEL_ORBIT_FIGS, MODEL_FFT_FIGS (model.smk);
+# rules.sensitivity and rules.fig_quantifier_fits (sensitivity.smk); the figure rules of figures.smk.
+# Include after those files.
+
+REPORT_NOTEBOOKS = ["model", "experiment", "sensitivity"]
+REPORT_DIR = "results/report"
+REPORT_PNG = lambda paths: [str(p) for p in paths if str(p).endswith(".png")]  # plain paths, no report flags
+
+
+REPORT_INPUTS = {
+    "model": {
+        "bifurcation": "results/model/bifurcation.nc",
+        "model_cube": "results/rqa/model.nc",
+        "fig_bifurcation": [f"{f}.png" for f in MODEL_BIF_FIGS],
+        "fig_orbit": [f"{f}.png" for f in MODEL_ORBIT_FIGS],
+        "fig_fft": [f"{f}.png" for f in MODEL_FFT_FIGS],
+        "fig_recurrence": REPORT_PNG(rules.fig_model_recurrence.output),
+        "fig_quantifiers": REPORT_PNG(rules.fig_model_quantifiers.output),
+    },
+    "experiment": {
+        "cube": "results/rqa/experiment.nc",
+        "embedding": "results/tables/embedding.csv",
+        "clearance": "results/tables/operating_clearance.csv",
+        "table_4_1": str(rules.table_4_1.output.csv),
+        "fig_temperatures": REPORT_PNG(rules.fig_temperatures.output),
+        "fig_series": REPORT_PNG(rules.fig_series.output),
+        "fig_recurrence": REPORT_PNG(rules.fig_experiment_recurrence.output),
+        "fig_fits": REPORT_PNG(rules.fig_quantifier_fits.output),
+    },
+    "sensitivity": {
+        "cube": "results/rqa/experiment.nc",
+        "vertices": str(rules.sensitivity.output.vertices),
+        "tables": [str(p) for p in rules.sensitivity.output.csv],
+        "comparison": str(rules.sensitivity.output.comparison_csv),
+        "fig_fits": REPORT_PNG(rules.fig_quantifier_fits.output),
+    },
+}
+
+
+# What each notebook's `parameters` cell receives: its input paths (plain strings) and the config sections.
+REPORT_SECTIONS = {k: config[k] for k in ("model", "bearing", "rig", "recurrence", "rqa", "sensitivity", "embedding",
+                                          "preprocessing")}
+REPORT_PARAMETERS = {
+    name: {"inputs": {k: ([str(p) for p in v] if isinstance(v, list) else str(v)) for k, v in paths.items()},
+           "data_source_expected": DATA_SOURCE, "sections": REPORT_SECTIONS}
+    for name, paths in REPORT_INPUTS.items()
+}
+
+
+rule report_notebook:
+    input:
+        unpack(lambda w: {"notebook": f"notebooks/{w.notebook}.ipynb", **REPORT_INPUTS[w.notebook]}),
+    output:
+        html=report(f"{REPORT_DIR}/{{notebook}}.html", caption="../report/notebook.rst", category="Report",
+                    labels={"page": "{notebook}"}),
+        ipynb=f"{REPORT_DIR}/{{notebook}}.ipynb",
+        findings=f"{REPORT_DIR}/{{notebook}}_findings.json",
+    wildcard_constraints:
+        notebook="|".join(REPORT_NOTEBOOKS),
+    params:
+        parameters=lambda w: REPORT_PARAMETERS[w.notebook],
+        kernel="python3",
+        timeout_s=600,  # per cell
+    log:
+        "logs/report/{notebook}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/report_notebook.py"
+
+
+rule report_index:
+    input:
+        html=expand(f"{REPORT_DIR}/{{notebook}}.html", notebook=REPORT_NOTEBOOKS),
+        findings=expand(f"{REPORT_DIR}/{{notebook}}_findings.json", notebook=REPORT_NOTEBOOKS),
+    output:
+        report(f"{REPORT_DIR}/index.html", caption="../report/index.rst", category="Report", labels={"page": "index"}),
+    params:
+        notebooks=REPORT_NOTEBOOKS,
+        data_source=DATA_SOURCE,
+    log:
+        "logs/report/index.log",
+    conda:
+        ENV
+    script:
+        "../scripts/report_index.py"
+
+
+rule report:
+    input:
+        rules.report_index.output,
+        expand(f"{REPORT_DIR}/{{notebook}}.html", notebook=REPORT_NOTEBOOKS),
