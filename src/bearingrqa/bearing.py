@@ -48,8 +48,13 @@ class BearingGeometry:
         return self.ball_diameter_m * math.cos(self.contact_angle_rad) / self.pitch_diameter_m
 
     def cage_angular_speed(self, shaft_speed_hz: float) -> float:
-        """Cage (ball-set) angular speed ω_c = ω_s/2 (1 − r) in rad/s, outer ring fixed [Eqs 5.1–5.3]."""
-        return math.pi * shaft_speed_hz * (1.0 - self.diameter_ratio)
+        """Cage (ball-set) angular speed in rad/s (:func:`cage_angular_speed`)."""
+        return cage_angular_speed(shaft_speed_hz, self.diameter_ratio)
+
+
+def cage_angular_speed(shaft_speed_hz: float, diameter_ratio: float) -> float:
+    """ω_c = ω_s/2 (1 − r) in rad/s with r = D cos α / d_m, outer ring fixed [Eqs 5.1–5.3]."""
+    return math.pi * shaft_speed_hz * (1.0 - diameter_ratio)
 
 
 @dataclass(frozen=True)

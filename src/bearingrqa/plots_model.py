@@ -3,28 +3,14 @@
 
 from __future__ import annotations
 
-import os
-from collections.abc import Sequence
-from pathlib import Path
+import numpy as np
+import xarray as xr
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from bearingrqa.model.solver import SimulationResult  # noqa: E402
+from bearingrqa.model.solver import SimulationResult
+from bearingrqa.plotstyle import apply_style, plt
 
 UM = 1e6  # µm per metre
-
-
-def save_figure(fig, paths: Sequence[str | os.PathLike]) -> None:
-    """Save one figure to every path (PNG and PDF), creating folders, then close it."""
-    for p in paths:
-        Path(p).parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(p, dpi=150)
-    plt.close(fig)
+apply_style()  # the workflow-wide figure style
 
 
 def bifurcation_figure(bif: xr.Dataset, speed_hz: float, figure_number: str | None = None):

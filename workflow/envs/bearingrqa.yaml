@@ -7,6 +7,7 @@ dependencies:
   - pip
   - pip:
       - snakemake==9.27.1
+      - snakemake-executor-plugin-slurm==2.8.0
       - numpy==2.4.6
       - scipy==1.17.1
       - numba==0.68.1

@@ -8,7 +8,6 @@ Modules: ``params`` (parameters from config, damping assumption, eccentricity ta
 from bearingrqa.model.params import (
     DAMPING_ASSUMPTION,
     ModelParams,
-    cage_angular_speed,
     damping_coefficient,
     eccentricity_m,
 )
@@ -29,7 +28,6 @@ __all__ = [
     "StepPlan",
     "antialias_fir",
     "bifurcation_dataset",
-    "cage_angular_speed",
     "damping_coefficient",
     "eccentricity_m",
     "initial_state",

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from bearingrqa.bearing import cage_angular_speed
+
 UM = 1e-6  # metres per micrometre
 MM = 1e-3  # metres per millimetre
 
@@ -21,13 +23,6 @@ DAMPING_ASSUMPTION = (
     "c_x = c_y = c0 (1 - k_ric RIC/ric_ref) (1 + k_f (f_s - f_ref)/f_span), linear in RIC, "
     "speed dependent, larger for small clearance; c0, k_ric, k_f, ric_ref, f_ref, f_span from config."
 )
-
-
-def cage_angular_speed(shaft_hz: float, ball_diameter_m: float, pitch_diameter_m: float,
-                       contact_angle_rad: float) -> float:
-    """ω_c = ω_s/2 (1 − D cos α / d_m) in rad/s [Eq 5.3]."""
-    omega_s = 2.0 * math.pi * shaft_hz
-    return 0.5 * omega_s * (1.0 - ball_diameter_m * math.cos(contact_angle_rad) / pitch_diameter_m)
 
 
 def damping_coefficient(damping_cfg: dict[str, Any], ric_um: float, speed_hz: float) -> float:
@@ -117,8 +112,8 @@ class ModelParams:
     @property
     def omega_c(self) -> float:
         """Cage angular speed, rad/s [Eq 5.3]."""
-        return cage_angular_speed(self.speed_hz, self.ball_diameter_m, self.pitch_diameter_m,
-                                  self.contact_angle_rad)
+        ratio = self.ball_diameter_m * math.cos(self.contact_angle_rad) / self.pitch_diameter_m
+        return cage_angular_speed(self.speed_hz, ratio)
 
     def clearances_m(self) -> np.ndarray:
         """Clearance of each ball: even j row 1 (RIC), odd j row 2 (ratio · RIC)."""
