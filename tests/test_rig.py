@@ -80,3 +80,22 @@ def test_housing_transfer_resonance():
     assert gains[5.0] == pytest.approx(1.0, abs=0.01)
     # |H(jω_n)| = sqrt(1 + 4ζ²)/(2ζ) = 2.69 for ζ = 0.2
     assert gains[450.0] == pytest.approx(np.sqrt(1 + 4 * 0.04) / 0.4, rel=0.03)
+
+
+def test_rqa_of_rig_windows_is_finite_everywhere(small_config):
+    """Every quantifier of every window of rig recordings across the plan's clearances and speeds is finite."""
+    from bearingrqa.embedding import EmbeddingSettings
+    from bearingrqa.pipeline import prepare_windows, rqa_dataset
+    from bearingrqa.rqa import QUANTIFIERS, RQASettings
+    from bearingrqa.signal import Preprocessing
+
+    settings = Preprocessing.from_config(small_config)
+    embedding = EmbeddingSettings.from_config(small_config)
+    recs = plan(small_config["rig"])
+    for rec in (recs[0], recs[13], recs[29], recs[-1]):  # 8 µm/10 Hz, 25 µm/40 Hz, 48 µm/50 Hz, bearing 10
+        frame, _ = generate_recording(rec, small_config)
+        cut, result = prepare_windows(frame["acc_vertical"].to_numpy(), 1562.5, settings, embedding, 3200)
+        ds = rqa_dataset(cut, result.tau, result.m, RQASettings.from_config(small_config))
+        for q in QUANTIFIERS:
+            assert np.all(np.isfinite(ds[q].values)), (rec.filename, q)
+        np.testing.assert_allclose(ds["RR"].values, 0.05, atol=1e-3)
