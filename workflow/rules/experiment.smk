@@ -14,6 +14,13 @@ rule validate_recording:
         analysis_rate_hz=config["experiment"]["analysis_rate_hz"],
         thermal=config["thermal"],
     priority: 10  # all checks are scheduled before any analysis job
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: 300 + int(2.5 * input.size_mb),
+        runtime=lambda wc, input: 2 + int(input.size_mb / 100),
+    group: "recording"
+    benchmark:
+        "results/benchmarks/validate_recording/{rec}.tsv"
     log:
         "logs/validate/{rec}.log",
     conda:
@@ -27,6 +34,12 @@ rule validate:
         expand("results/data/validated/{rec}.json", rec=RECORDINGS.index),
     output:
         "results/data/validation.csv",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        "results/benchmarks/validate.tsv"
     log:
         "logs/validate/validation.log",
     conda:
@@ -45,6 +58,13 @@ rule prepare_recording:
         preprocessing=config["preprocessing"],
         embedding=config["embedding"],
         analysis_rate_hz=config["experiment"]["analysis_rate_hz"],
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: 400 + int(2.5 * input.size_mb),
+        runtime=lambda wc, input: 2 + int(input.size_mb / 100),
+    group: "recording"
+    benchmark:
+        "results/benchmarks/prepare_recording/{rec}.tsv"
     log:
         "logs/prepare/{rec}.log",
     conda:
@@ -62,6 +82,12 @@ rule rqa_recording:
         recurrence=config["recurrence"],
         rqa=config["rqa"],
     threads: 1
+    resources:
+        mem_mb=lambda wc, input: 600 + int(4 * input.size_mb),
+        runtime=lambda wc, input: 2 + int(input.size_mb / 5),
+    group: "recording"
+    benchmark:
+        "results/benchmarks/rqa_recording/{rec}.tsv"
     log:
         "logs/rqa/{rec}.log",
     conda:
@@ -80,6 +106,12 @@ rule experiment_cube:
         clearance="results/tables/operating_clearance.csv",
     params:
         data_source=DATA_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/experiment_cube.tsv"
     log:
         "logs/rqa/experiment_cube.log",
     conda:

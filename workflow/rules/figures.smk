@@ -46,6 +46,12 @@ rule fig_temperatures:
         ric_um=25.0,  # the time-series panel shows the clearance nearest this (largest ΔT in Tables 7.3–7.7)
         thermal=config["thermal"],
         data_source=DATA_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: 500 + int(1.0 * input.size_mb),
+        runtime=15,
+    benchmark:
+        "results/benchmarks/fig_temperatures.tsv"
     log:
         "logs/figures/fig7_16.log",
     conda:
@@ -65,6 +71,12 @@ rule fig_model_recurrence:
         ric_um=[float(r) for r in MODEL_ORBIT_RICS],
         window=0,
         recurrence=config["recurrence"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_model_recurrence.tsv"
     log:
         "logs/figures/fig7_17-20.log",
     conda:
@@ -83,6 +95,12 @@ rule fig_model_quantifiers:
     params:
         quantifiers=FIG_QUANTIFIERS,
         first_figure=21,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_model_quantifiers.tsv"
     log:
         "logs/figures/fig7_21-32.log",
     conda:
@@ -105,6 +123,12 @@ rule fig_series:
         preprocessing=config["preprocessing"],
         experiment=config["experiment"],
         data_source=DATA_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=lambda wc, input: 1000 + int(2.5 * input.size_mb),
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_series.tsv"
     log:
         "logs/figures/fig7_33-35.log",
     conda:
@@ -125,6 +149,12 @@ rule fig_experiment_recurrence:
         window=0,
         recurrence=config["recurrence"],
         data_source=DATA_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_experiment_recurrence.tsv"
     log:
         "logs/figures/fig7_36-38.log",
     conda:
@@ -146,6 +176,12 @@ rule table_4_1:
         recurrence=config["recurrence"],
         rqa=config["rqa"],
         data_source=DATA_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/table_4_1.tsv"
     log:
         "logs/tables/table4_01.log",
     conda:

@@ -17,9 +17,20 @@ rule simulate:
     params:
         model=config["model"],
         bearing=config["bearing"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=lambda wc: 5 + int(
+            0.15  # 0.05 s per simulated second, x3
+            * (round((config["model"]["sweep"]["ric_stop_um"] - config["model"]["sweep"]["ric_start_um"])
+                     / config["model"]["sweep"]["ric_step_um"]) + 1)
+            * (config["model"]["integration"]["transient_s"]
+               + config["model"]["integration"]["revolutions"] / float(wc.speed)) / 60
+        ),
+    benchmark:
+        "results/benchmarks/simulate/{speed}Hz.tsv"
     log:
         "logs/model/simulate_{speed}Hz.log",
-    threads: 1
     conda:
         ENV
     script:
@@ -33,6 +44,12 @@ rule model_bifurcation:
         cube="results/model/bifurcation.nc",
         png=[f"{f}.png" for f in MODEL_BIF_FIGS],
         pdf=[f"{f}.pdf" for f in MODEL_BIF_FIGS],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/model_bifurcation.tsv"
     log:
         "logs/model/bifurcation.log",
     conda:
@@ -50,9 +67,14 @@ rule model_orbits:
     params:
         model=config["model"],
         bearing=config["bearing"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/model_orbits.tsv"
     log:
         "logs/model/orbits.log",
-    threads: 1
     conda:
         ENV
     script:
@@ -78,6 +100,12 @@ rule model_windows:
     params:
         preprocessing=config["preprocessing"],
         embedding=config["embedding"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/model_windows/{speed}Hz.tsv"
     log:
         "logs/model/windows_{speed}Hz.log",
     conda:
@@ -95,6 +123,11 @@ rule model_rqa:
         recurrence=config["recurrence"],
         rqa=config["rqa"],
     threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=lambda wc, input: 5 + int(input.size_mb / 5),
+    benchmark:
+        "results/benchmarks/model_rqa/{speed}Hz.tsv"
     log:
         "logs/model/rqa_{speed}Hz.log",
     conda:
@@ -108,6 +141,12 @@ rule model_cube:
         expand("results/model/rqa_{speed}Hz.nc", speed=MODEL_SPEEDS),
     output:
         "results/rqa/model.nc",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        "results/benchmarks/model_cube.tsv"
     log:
         "logs/model/model_cube.log",
     conda:

@@ -66,6 +66,12 @@ rule report_notebook:
         parameters=lambda w: REPORT_PARAMETERS[w.notebook],
         kernel="python3",
         timeout_s=600,  # per cell
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    benchmark:
+        "results/benchmarks/report_notebook/{notebook}.tsv"
     log:
         "logs/report/{notebook}.log",
     conda:
@@ -83,6 +89,12 @@ rule report_index:
     params:
         notebooks=REPORT_NOTEBOOKS,
         data_source=DATA_SOURCE,
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        "results/benchmarks/report_index.tsv"
     log:
         "logs/report/index.log",
     conda:

@@ -10,6 +10,16 @@ rule rig_bearing:
         rig=config["rig"],
         model=config["model"],
         seed=config["seed"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=lambda wc: 5 + int(
+            0.1  # 0.045 s per simulated second, x2
+            * len(config["rig"]["ric_um"]) * len(config["rig"]["speeds_hz"])
+            * config["rig"]["n_samples"] / config["rig"]["fs_hz"] / 60
+        ),
+    benchmark:
+        "results/benchmarks/rig_bearing/{bearing}.tsv"
     log:
         "logs/rig/{bearing}.log",
     conda:
@@ -23,6 +33,12 @@ rule rig:
         expand(f"{RIG_DIR}/truth/{{bearing}}.csv", bearing=RIG_BEARINGS),
     output:
         f"{RIG_DIR}/manifest.csv",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        "results/benchmarks/rig.tsv"
     log:
         "logs/rig/manifest.log",
     conda:

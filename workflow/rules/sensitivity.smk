@@ -33,6 +33,12 @@ rule sensitivity:
     params:
         sensitivity=config["sensitivity"],
         clearance_classes=config["bearing"]["clearance_classes_um"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/sensitivity.tsv"
     log:
         "logs/sensitivity/sensitivity.log",
     conda:
@@ -53,6 +59,12 @@ rule fig_quantifier_fits:
         pdf=[f"{f}.pdf" for f in SENS_FIG_STEMS],
     params:
         figures=SENS_FIGURES,
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_quantifier_fits.tsv"
     log:
         "logs/sensitivity/fig_quantifier_fits.log",
     conda:

@@ -9,6 +9,12 @@ rule table_6_7:
     output:
         csv="results/tables/table6_07_characteristic_frequencies.csv",
         md="results/tables/table6_07_characteristic_frequencies.md",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        "results/benchmarks/table_6_7.tsv"
     log:
         "logs/tables/table6_07.log",
     conda:
@@ -21,6 +27,12 @@ rule tables_7_3_to_7_7:
     output:
         csv=[f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.csv" for i, s in enumerate(TABLE_SPEEDS)],
         md=[f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.md" for i, s in enumerate(TABLE_SPEEDS)],
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    benchmark:
+        "results/benchmarks/tables_7_3_to_7_7.tsv"
     log:
         "logs/tables/table7_03-07.log",
     conda:

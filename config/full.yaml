@@ -1,0 +1,24 @@
+# Full-length study (merged over config/config.yaml): `--configfile config/full.yaml`.
+# 10-minute recordings as in the study (600 s x 1562.5 Hz = 937 500 samples), every 3000-sample window of
+# each (312 non-overlapping windows per recording, 93 600 in all for 300 recordings), and the full model
+# sweep of config/config.yaml (RIC 0.5...50 µm in 0.5 µm steps x 10...50 Hz, 100 revolutions).
+# Sized for a cluster (docs/cluster.md: ≈ 4.5 core-hours projected from measurements); run with
+#   snakemake --workflow-profile profiles/slurm --configfile config/full.yaml
+rig:
+  bearings: 10
+  ric_um: [8.0, 16.0, 25.0, 32.0, 40.0, 48.0]
+  speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
+  n_samples: 937500                  # 600 s at fs_hz
+  fs_hz: 1562.5
+preprocessing:
+  window_samples: 3000               # 1.92 s at 1562.5 Hz
+  window_step_samples: 3000          # non-overlapping: every window of the recording
+model:
+  integration:
+    transient_s: 1.0
+    revolutions: 100
+  sweep:
+    ric_start_um: 0.5
+    ric_stop_um: 50.0
+    ric_step_um: 0.5
+    speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
