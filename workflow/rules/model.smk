@@ -42,7 +42,8 @@ rule model_bifurcation:
         sims=expand("results/model/simulation_{speed}Hz.nc", speed=MODEL_SPEEDS),
     output:
         cube="results/model/bifurcation.nc",
-        png=[f"{f}.png" for f in MODEL_BIF_FIGS],
+        png=report([f"{f}.png" for f in MODEL_BIF_FIGS], caption="../report/fig7_02_06.rst", category="Model",
+                   subcategory="Bifurcation diagrams"),
         pdf=[f"{f}.pdf" for f in MODEL_BIF_FIGS],
     threads: 1
     resources:
@@ -60,9 +61,11 @@ rule model_bifurcation:
 
 rule model_orbits:
     output:
-        orbit_png=[f"{f}.png" for f in MODEL_ORBIT_FIGS],
+        orbit_png=report([f"{f}.png" for f in MODEL_ORBIT_FIGS], caption="../report/fig7_07_14.rst", category="Model",
+                         subcategory="Orbits and spectra"),
         orbit_pdf=[f"{f}.pdf" for f in MODEL_ORBIT_FIGS],
-        fft_png=[f"{f}.png" for f in MODEL_FFT_FIGS],
+        fft_png=report([f"{f}.png" for f in MODEL_FFT_FIGS], caption="../report/fig7_07_14.rst", category="Model",
+                       subcategory="Orbits and spectra"),
         fft_pdf=[f"{f}.pdf" for f in MODEL_FFT_FIGS],
     params:
         model=config["model"],

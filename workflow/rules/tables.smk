@@ -7,7 +7,8 @@ TABLE_SPEEDS = [speed_label(s) for s in sorted(study_delta_t()["speed_hz"].uniqu
 
 rule table_6_7:
     output:
-        csv="results/tables/table6_07_characteristic_frequencies.csv",
+        csv=report("results/tables/table6_07_characteristic_frequencies.csv", caption="../report/tables.rst",
+                   category="Tables"),
         md="results/tables/table6_07_characteristic_frequencies.md",
     threads: 1
     resources:
@@ -25,7 +26,8 @@ rule table_6_7:
 
 rule tables_7_3_to_7_7:
     output:
-        csv=[f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.csv" for i, s in enumerate(TABLE_SPEEDS)],
+        csv=report([f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.csv" for i, s in enumerate(TABLE_SPEEDS)],
+                   caption="../report/tables.rst", category="Tables"),
         md=[f"results/tables/table7_{3 + i:02d}_clearance_reduction_{s}Hz.md" for i, s in enumerate(TABLE_SPEEDS)],
     threads: 1
     resources:
