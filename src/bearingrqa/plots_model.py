@@ -7,7 +7,7 @@ import numpy as np
 import xarray as xr
 
 from bearingrqa.model.solver import SimulationResult
-from bearingrqa.plotstyle import apply_style, plt
+from bearingrqa.plotstyle import apply_style, figure_title, plt
 
 UM = 1e6  # µm per metre
 apply_style()  # the workflow-wide figure style
@@ -27,13 +27,13 @@ def bifurcation_figure(bif: xr.Dataset, speed_hz: float, figure_number: str | No
     axes[1].scatter(rr.ravel(), y_dev.ravel(), s=0.6, color="tab:blue", linewidths=0)
     axes[1].set_ylabel("vertical displacement y − ⟨y⟩_RIC (µm)")
     axes[1].set_xlabel("radial internal clearance RIC (µm)")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    title = f"Bifurcation diagram, f_s = {speed_hz:g} Hz (model; damping law is an assumption)"
-    if figure_number:
-        title = f"Fig. {figure_number}. " + title
-    fig.suptitle(title, fontsize=10)
+    figure_title(fig, f"Bifurcation diagram, f_s = {speed_hz:g} Hz (model; damping law is an assumption)",
+                 figure_number)
     return fig
+
+
+def _case(res: SimulationResult) -> str:
+    return f"RIC = {res.params.ric_m * UM:g} µm, f_s = {res.params.speed_hz:g} Hz"
 
 
 def orbit_figure(res: SimulationResult, figure_number: str | None = None, last_revolutions: int = 10):
@@ -55,12 +55,7 @@ def orbit_figure(res: SimulationResult, figure_number: str | None = None, last_r
     axes[1].set_ylabel("vertical velocity ẏ (mm/s)")
     axes[1].set_title(f"phase portrait (last {last_revolutions} revolutions)")
     axes[1].legend(loc="upper right", fontsize=8)
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    title = f"RIC = {res.params.ric_m * UM:g} µm, f_s = {res.params.speed_hz:g} Hz"
-    if figure_number:
-        title = f"Fig. {figure_number}. Orbit and phase plot, " + title
-    fig.suptitle(title, fontsize=10)
+    figure_title(fig, f"Orbit and phase plot, {_case(res)}", figure_number)
     return fig
 
 
@@ -85,10 +80,5 @@ def fft_figure(res: SimulationResult, figure_number: str | None = None, f_max_hz
     axes[1].set_xlabel("time t (s)")
     axes[1].set_ylabel("vertical displacement y (µm)")
     axes[1].set_title("time series of y")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    title = f"RIC = {res.params.ric_m * UM:g} µm, f_s = {res.params.speed_hz:g} Hz"
-    if figure_number:
-        title = f"Fig. {figure_number}. FFT and time series, " + title
-    fig.suptitle(title, fontsize=10)
+    figure_title(fig, f"FFT and time series, {_case(res)}", figure_number)
     return fig
