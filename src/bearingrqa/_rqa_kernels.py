@@ -82,6 +82,18 @@ def padded_embedding(series, tau, m):
 
 
 @nb.njit(cache=True, inline="always")
+def _row_mask(base, j0, N):
+    """Bits of word ``base // 64`` that lie in the upper triangle beyond the Theiler band (j >= j0) and
+    inside the matrix (j < N)."""
+    keep = ~_U0
+    if base < j0:  # clear columns left of the Theiler band
+        keep &= ~((_U1 << np.uint64(j0 - base)) - _U1)
+    if base + 64 > N:  # and the padding columns
+        keep &= (_U1 << np.uint64(N - base)) - _U1
+    return keep
+
+
+@nb.njit(cache=True, inline="always")
 def _row_block(x, i, base, norm, buf):
     """Distances from state i to states base .. base+63 into ``buf`` (coordinates accumulated in order)."""
     m = x.shape[0]
@@ -162,15 +174,9 @@ def _pack_upper(x, N, theiler, norm, lo, hi, bits, cap, cand_d, cand_i, cand_j):
                 d = buf[b]
                 below |= np.uint64(d < lo) << np.uint64(b)
                 inside |= np.uint64(d <= hi) << np.uint64(b)
-            if base < j0:  # clear columns left of the Theiler band
-                keep = ~((_U1 << np.uint64(j0 - base)) - _U1)
-                below &= keep
-                inside &= keep
-            if base + 64 > N:  # and the padding columns
-                keep = (_U1 << np.uint64(N - base)) - _U1
-                below &= keep
-                inside &= keep
-            inside &= ~below
+            keep = _row_mask(base, j0, N)
+            below &= keep
+            inside &= keep & ~below
             bits[i, wd] = below
             n_below += _popcount(below)
             while inside != _U0:
@@ -200,10 +206,7 @@ def _pack_upper_leq(x, N, theiler, norm, eps, bits):
             word = _U0
             for b in range(64):
                 word |= np.uint64(buf[b] <= eps) << np.uint64(b)
-            if base < j0:
-                word &= ~((_U1 << np.uint64(j0 - base)) - _U1)
-            if base + 64 > N:
-                word &= (_U1 << np.uint64(N - base)) - _U1
+            word &= _row_mask(base, j0, N)
             bits[i, wd] = word
             n += _popcount(word)
     return n

@@ -26,6 +26,17 @@ from numba import njit
 _NPH = 4
 
 
+@njit(cache=True, inline="always")
+def _store_state(row, x, y, vx, vy, ax, ay):
+    """Write (x, y, ẋ, ẏ, ẍ, ÿ) into one output row."""
+    row[0] = x
+    row[1] = y
+    row[2] = vx
+    row[3] = vy
+    row[4] = ax
+    row[5] = ay
+
+
 @njit(cache=True, fastmath=False, inline="always")
 def _accel(x, y, vx, vy, ph, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15):
     """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ) with phasors ``ph`` = [cos θ_k, sin θ_k]."""
@@ -120,21 +131,11 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         if n_p > 0 and i >= p_start and (i - p_start) % p_every == 0:
             k = (i - p_start) // p_every
             if k < n_p:
-                poinc[k, 0] = x
-                poinc[k, 1] = y
-                poinc[k, 2] = vx
-                poinc[k, 3] = vy
-                poinc[k, 4] = ax1
-                poinc[k, 5] = ay1
+                _store_state(poinc[k], x, y, vx, vy, ax1, ay1)
         if n_d > 0 and i >= d_start and (i - d_start) % d_stride == 0:
             k = (i - d_start) // d_stride
             if k < n_d:
-                dense[k, 0] = x
-                dense[k, 1] = y
-                dense[k, 2] = vx
-                dense[k, 3] = vy
-                dense[k, 4] = ax1
-                dense[k, 5] = ay1
+                _store_state(dense[k], x, y, vx, vy, ax1, ay1)
         if n_s > 0:
             slot = i % ntap
             bufx[slot] = ax1
