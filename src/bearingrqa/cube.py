@@ -9,6 +9,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from bearingrqa import __version__
@@ -84,8 +85,6 @@ def experiment_cube(records: list[tuple[dict[str, Any], xr.Dataset]]) -> xr.Data
     clearance, ΔT, ΔRIC; the RQA dataset holding one variable per quantifier over ``window`` and attrs τ, m.
     Recordings absent from the plan and windows beyond a recording's length are NaN.
     """
-    import numpy as np
-
     if not records:
         raise ValueError("no recordings to gather")
     bearings = sorted({s["bearing"] for s, _ in records})

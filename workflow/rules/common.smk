@@ -40,7 +40,7 @@ def _recordings():
 
 
 RECORDINGS = _recordings()
-RIG_BEARINGS = sorted({r.bearing for r in rig_plan(config["rig"])}) if USE_RIG else []
+RIG_BEARINGS = sorted(RECORDINGS["bearing"].unique()) if USE_RIG else []
 
 
 def rig_outputs_of_bearing():
