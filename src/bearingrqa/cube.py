@@ -48,21 +48,30 @@ def _netcdf_safe(attrs: dict[str, Any]) -> dict[str, Any]:
     return safe
 
 
-def write_cube(ds: xr.Dataset, path: str | os.PathLike) -> None:
-    """Write ``ds`` atomically (temp file + rename): a failed write leaves no partial file behind."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+def _sanitised(ds: xr.Dataset) -> xr.Dataset:
     ds = ds.copy()
     ds.attrs = _netcdf_safe(ds.attrs)
     for name in ds.variables:
         ds[name].attrs = _netcdf_safe(ds[name].attrs)
+    return ds
+
+
+def _temp_path(path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(suffix=".nc.part", dir=path.parent)
     os.close(fd)
+    return Path(tmp)
+
+
+def write_cube(ds: xr.Dataset, path: str | os.PathLike) -> None:
+    """Write ``ds`` atomically (temp file + rename): a failed write leaves no partial file behind."""
+    path = Path(path)
+    tmp = _temp_path(path)
     try:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        _sanitised(ds).to_netcdf(tmp, engine="netcdf4")
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
 
 
@@ -70,6 +79,61 @@ def read_cube(path: str | os.PathLike) -> xr.Dataset:
     """Load a cube fully into memory and close the file."""
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+def read_window(path: str | os.PathLike, window: int, variable: str = "acc_vertical") -> tuple[np.ndarray, dict]:
+    """One window of a windows file and the file's attributes, without loading the other windows."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds[variable].isel(window=window).values, dict(ds.attrs)
+
+
+class RowWriter:
+    """An atomic NetCDF file whose 2-D variable (``row`` × ``column`` dims) is written row by row, so the
+    rows never have to be in memory together (netCDF4, unlimited row dimension). The small variables and
+    attributes are added through xarray by :meth:`commit`, which renames the file into place; leaving the
+    ``with`` block by an exception removes it."""
+
+    def __init__(self, path: str | os.PathLike, variable: str, dims: tuple[str, str], n_columns: int,
+                 attrs: dict[str, Any] | None = None, rows_per_chunk: int = 16):
+        import netCDF4
+
+        self.path, self.variable = Path(path), variable
+        self._tmp = _temp_path(self.path)
+        self._nc = netCDF4.Dataset(self._tmp, "w")
+        self._nc.set_auto_mask(False)
+        self._nc.createDimension(dims[0], None)
+        self._nc.createDimension(dims[1], n_columns)
+        self._var = self._nc.createVariable(variable, "f8", dims, chunksizes=(rows_per_chunk, n_columns))
+        self._var.setncatts(_netcdf_safe(attrs or {}))
+        self.n_rows = 0
+
+    def append(self, row: np.ndarray) -> None:
+        self._var[self.n_rows] = row
+        self.n_rows += 1
+
+    def transform(self, function, block_rows: int = 256) -> None:
+        """Replace every row r by ``function(r)`` (applied to blocks of rows; memory O(block))."""
+        for start in range(0, self.n_rows, block_rows):
+            stop = min(start + block_rows, self.n_rows)
+            self._var[start:stop] = function(self._var[start:stop])
+
+    def commit(self, ds: xr.Dataset) -> None:
+        """Add ``ds`` (coordinates, small variables, attributes; not the streamed variable) and rename."""
+        self._nc.close()
+        _sanitised(ds).to_netcdf(self._tmp, mode="a", engine="netcdf4")
+        os.replace(self._tmp, self.path)
+
+    def abort(self) -> None:
+        if self._nc.isopen():
+            self._nc.close()
+        self._tmp.unlink(missing_ok=True)
+
+    def __enter__(self) -> RowWriter:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is not None or self._tmp.exists():
+            self.abort()
 
 
 EXPERIMENT_DIMS = ("bearing", "ric", "speed", "window")

@@ -1,18 +1,23 @@
-"""Per-recording steps that compose the library: windows + embedding, then RQA per window.
+"""Per-recording steps that compose the library: windows + embedding (streamed), then RQA per window.
 
 Model and experiment series go through the same functions (SPEC §6: one preprocessing path).
 """
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
+from bearingrqa.cube import RowWriter
 from bearingrqa.embedding import EmbeddingResult, EmbeddingSettings, estimate_embedding
+from bearingrqa.recordings import CHUNK_ROWS, Chunk, RecordingError, iter_recording, scan_recording
 from bearingrqa.rqa import OUTPUTS, RQASettings, rqa_windows, settings_attrs
-from bearingrqa.signal import Preprocessing, condition, windows
+from bearingrqa.signal import Preprocessing, n_windows, resampled_length
+from bearingrqa.streaming import StreamConditioner, condition_windows
+from bearingrqa.thermal import RingTemperatureMeans, Thermistor, operating_clearance
 
 QUANTIFIER_UNITS = {
     "RR": "1", "DET": "1", "L": "samples", "L_max": "samples", "ENTR": "1", "LAM": "1", "TT": "samples",
@@ -21,30 +26,95 @@ QUANTIFIER_UNITS = {
 }
 
 
+WINDOW_ATTRS = {"units": "1", "long_name": "z-scored, low-passed ÿ"}
+RQA_BLOCK_WINDOWS = 256  # windows read and analysed at a time: 6 MB of samples
+
+
 def prepare_windows(
     series: np.ndarray, fs_hz: float, settings: Preprocessing, embedding: EmbeddingSettings,
     estimate_max_samples: int,
 ) -> tuple[np.ndarray, EmbeddingResult]:
-    """Condition one series, cut its windows and estimate (τ, m) from its first ``estimate_max_samples``."""
-    conditioned = condition(series, fs_hz, settings)
-    cut = windows(conditioned, settings.window_samples, settings.window_step_samples)
-    result = estimate_embedding(conditioned[:estimate_max_samples], embedding)
-    return cut, result
+    """Condition a series held in memory, cut its windows and estimate (τ, m) from its first
+    ``estimate_max_samples`` conditioned samples (the streamed chain of :func:`prepare_recording`)."""
+    cut, conditioner = condition_windows([series], fs_hz, settings, head_samples=estimate_max_samples)
+    return cut, estimate_embedding(conditioner.head()[1], embedding)
 
 
-def windows_dataset(
-    cut: np.ndarray, result: EmbeddingResult, settings: Preprocessing, meta: dict[str, Any]
-) -> xr.Dataset:
-    """Windows (window × sample) with the embedding found and the curves it came from."""
+def prepare_recording(
+    path: str | Path, fs_hz: float, settings: Preprocessing, embedding: EmbeddingSettings,
+    estimate_max_samples: int, out_path: str | Path, attrs: dict[str, Any], chunk_rows: int = CHUNK_ROWS,
+) -> tuple[int, EmbeddingResult]:
+    """Stream one recording CSV into its windows file: read ``acc_vertical`` chunk by chunk, resample,
+    low-pass, cut, write each window as it completes, z-score them in place once μ and σ are known, and
+    estimate (τ, m) from the first ``estimate_max_samples``. Memory does not grow with the recording.
+    Returns (windows written, embedding)."""
+    conditioner = StreamConditioner(fs_hz, settings, head_samples=estimate_max_samples)
+    with RowWriter(out_path, "acc_vertical", ("window", "sample"), settings.window_samples,
+                   WINDOW_ATTRS) as writer:
+        for chunk in iter_recording(path, ["acc_vertical"], chunk_rows):
+            for segment in conditioner.feed(chunk.columns["acc_vertical"]):
+                writer.append(segment.filtered)
+        for segment in conditioner.finish():
+            writer.append(segment.filtered)
+        if writer.n_rows == 0:
+            raise RecordingError(path, f"{conditioner.n_samples} samples at {settings.analysis_rate_hz:g} Hz: "
+                                 f"shorter than one window of {settings.window_samples}", "acc_vertical")
+        writer.transform(conditioner.normalise)
+        result = estimate_embedding(conditioner.head()[1], embedding)
+        ds = windows_metadata(writer.n_rows, result, settings, attrs)
+        writer.commit(ds)
+    return writer.n_rows, result
+
+
+def recording_head(path: str | Path, fs_hz: float, settings: Preprocessing, n_samples: int,
+                   chunk_rows: int = CHUNK_ROWS) -> tuple[np.ndarray, np.ndarray]:
+    """The first ``n_samples`` of a recording at the analysis rate, (z-scored, z-scored and low-passed), with
+    μ and σ of the whole recording: one streamed pass, the windows themselves are not kept."""
+    conditioner = StreamConditioner(fs_hz, settings, head_samples=n_samples)
+    for chunk in iter_recording(path, ["acc_vertical"], chunk_rows):
+        conditioner.feed(chunk.columns["acc_vertical"])
+    conditioner.finish()
+    return conditioner.head()
+
+
+def recording_summary(
+    path: str | Path, fs_hz: float, settings: Preprocessing, thermal_cfg: dict[str, Any], pitch_diameter_mm: float,
+    mounted_ric_um: float, chunk_rows: int = CHUNK_ROWS,
+) -> dict[str, Any]:
+    """Validate one recording in a single streamed pass (:func:`scan_recording`) and summarise it: samples,
+    duration, columns present, windows it will give, and its thermal state (ΔT, ΔRIC, operating RIC)."""
+    temperatures = RingTemperatureMeans(Thermistor.from_config(thermal_cfg))
+
+    def reduce(chunk: Chunk) -> None:
+        if "v_ir" in chunk.columns and "v_or" in chunk.columns:
+            temperatures.add(chunk.columns["v_ir"], chunk.columns["v_or"])
+
+    info = scan_recording(path, fs_hz, min_samples=settings.window_samples,
+                          analysis_rate_hz=settings.analysis_rate_hz, supply_voltage_v=thermal_cfg["supply_voltage_V"],
+                          on_chunk=reduce, chunk_rows=chunk_rows)
+    n_analysis = resampled_length(info.n_samples, fs_hz, settings.analysis_rate_hz)
+    clearance = operating_clearance(mounted_ric_um, temperatures.delta_t_c if info.has_temperatures else None,
+                                    thermal_cfg, pitch_diameter_mm)
+    return {
+        "n_samples": info.n_samples, "duration_s": info.duration_s, "measured_fs_hz": info.measured_fs_hz,
+        "has_horizontal": "acc_horizontal" in info.columns, "has_temperatures": info.has_temperatures,
+        "n_windows": n_windows(n_analysis, settings.window_samples, settings.window_step_samples),
+        **clearance,
+    }
+
+
+def windows_metadata(n_windows: int, result: EmbeddingResult, settings: Preprocessing,
+                     attrs: dict[str, Any]) -> xr.Dataset:
+    """Everything of a windows file but the windows: coordinates, the embedding found and the curves it
+    came from, the preprocessing settings, and ``attrs`` (provenance; ``meta_*`` summary values)."""
     ds = xr.Dataset(
         {
-            "acc_vertical": (("window", "sample"), cut, {"units": "1", "long_name": "z-scored, low-passed ÿ"}),
             "mutual_information": (("lag",), result.mi_curve, {"units": "nat"}),
             "fnn_fraction": (("dimension",), result.fnn_curve, {"units": "1"}),
         },
         coords={
-            "window": np.arange(cut.shape[0]),
-            "sample": np.arange(cut.shape[1]),
+            "window": np.arange(n_windows),
+            "sample": np.arange(settings.window_samples),
             "lag": np.arange(len(result.mi_curve)),
             "dimension": np.arange(1, len(result.fnn_curve) + 1),
         },
@@ -55,20 +125,37 @@ def windows_dataset(
         "window_step_samples": settings.window_step_samples, "lowpass_hz": settings.lowpass_hz or 0.0,
         "filter_order": settings.filter_order, "zscore": int(settings.zscore),
     })
-    ds.attrs.update({f"meta_{k}": v for k, v in meta.items() if isinstance(v, (int, float, str))})
+    ds.attrs.update(attrs)
+    return ds
+
+
+def _quantifier_dataset(values: dict[str, np.ndarray], tau: int, m: int, settings: RQASettings) -> xr.Dataset:
+    n = len(values[OUTPUTS[0]])
+    ds = xr.Dataset(
+        {name: (("window",), values[name], {"units": QUANTIFIER_UNITS[name]}) for name in OUTPUTS},
+        coords={"window": np.arange(n)},
+    )
+    ds.attrs.update(settings_attrs(settings))
+    ds.attrs.update({"tau": int(tau), "m": int(m)})
     return ds
 
 
 def rqa_dataset(cut: np.ndarray, tau: int, m: int, settings: RQASettings, threads: int = 1) -> xr.Dataset:
     """RR, the 12 quantifiers and ε of every window as variables over ``window``."""
-    values = rqa_windows(cut, settings, tau, m, threads)
-    ds = xr.Dataset(
-        {name: (("window",), values[name], {"units": QUANTIFIER_UNITS[name]}) for name in OUTPUTS},
-        coords={"window": np.arange(cut.shape[0])},
-    )
-    ds.attrs.update(settings_attrs(settings))
-    ds.attrs.update({"tau": int(tau), "m": int(m)})
-    return ds
+    return _quantifier_dataset(rqa_windows(cut, settings, tau, m, threads), tau, m, settings)
+
+
+def rqa_windows_file(path: str | Path, settings: RQASettings, threads: int = 1,
+                     block_windows: int = RQA_BLOCK_WINDOWS) -> tuple[xr.Dataset, dict[str, Any]]:
+    """:func:`rqa_dataset` of a windows file, read ``block_windows`` at a time (memory independent of the
+    recording's length), with the file's τ and m; also returns the windows file's attributes."""
+    with xr.open_dataset(path, engine="netcdf4") as windows:
+        tau, m, n = int(windows.attrs["tau"]), int(windows.attrs["m"]), windows.sizes["window"]
+        parts = [rqa_windows(windows["acc_vertical"][i:i + block_windows].values, settings, tau, m, threads)
+                 for i in range(0, n, block_windows)]
+        attrs = dict(windows.attrs)
+    values = {name: np.concatenate([part[name] for part in parts]) for name in OUTPUTS}
+    return _quantifier_dataset(values, tau, m, settings), attrs
 
 
 def model_windows(

@@ -37,33 +37,51 @@ from bearingrqa.thermal import Thermistor
 # ---- Fig 7.16: ring temperatures ------------------------------------------------------------------------
 @dataclass(frozen=True)
 class RingTemperatures:
-    """Inner- and outer-ring temperature series (°C) of one recording, time in s from its start."""
+    """Inner- and outer-ring temperature traces (°C) of one recording: means over blocks of
+    ``block_samples`` samples, time (s) of each block's mean from the recording's start."""
 
     speed_hz: float
     ric_um: float
     time_s: np.ndarray
     inner_c: np.ndarray
     outer_c: np.ndarray
+    block_samples: int = 1
 
     @classmethod
-    def from_voltages(cls, speed_hz: float, ric_um: float, time_s, v_ir, v_or,
-                      thermistor: Thermistor) -> RingTemperatures:
-        t = np.asarray(time_s, dtype=float)
-        return cls(float(speed_hz), float(ric_um), t - t[0], thermistor.temperature_c(v_ir),
-                   thermistor.temperature_c(v_or))
+    def from_voltages(cls, speed_hz: float, ric_um: float, time_s, v_ir, v_or, thermistor: Thermistor,
+                      block_samples: int = 1) -> RingTemperatures:
+        trace = TemperatureTrace(block_samples)
+        trace.add(np.asarray(time_s, dtype=float), thermistor.temperature_c(v_ir), thermistor.temperature_c(v_or))
+        return trace.finish(speed_hz, ric_um)
 
 
-def _smooth(x: np.ndarray, n: int) -> np.ndarray:
-    """Moving average over ``n`` samples (same length; edges averaged over what exists)."""
-    if n <= 1 or x.size < n:
-        return x
-    kernel = np.ones(n)
-    return np.convolve(x, kernel, "same") / np.convolve(np.ones_like(x), kernel, "same")
+class TemperatureTrace:
+    """Block means of a recording's ring temperatures, built chunk by chunk (memory O(chunk + blocks))."""
+
+    def __init__(self, block_samples: int):
+        if block_samples < 1:
+            raise ValueError("block_samples must be ≥ 1")
+        self.block = int(block_samples)
+        self._means: list[np.ndarray] = []
+        self._rest = np.empty((3, 0))
+
+    def add(self, time_s: np.ndarray, inner_c: np.ndarray, outer_c: np.ndarray) -> None:
+        data = np.concatenate((self._rest, np.vstack((time_s, inner_c, outer_c))), axis=1)
+        full = data.shape[1] // self.block * self.block
+        if full:
+            self._means.append(data[:, :full].reshape(3, -1, self.block).mean(axis=2))
+        self._rest = data[:, full:]
+
+    def finish(self, speed_hz: float, ric_um: float) -> RingTemperatures:
+        parts = self._means + ([self._rest.mean(axis=1, keepdims=True)] if self._rest.shape[1] else [])
+        if not parts:
+            raise ValueError("no temperature samples")
+        t, inner, outer = np.concatenate(parts, axis=1)
+        return RingTemperatures(float(speed_hz), float(ric_um), t - t[0], inner, outer, self.block)
 
 
 def temperature_figure(series: Sequence[RingTemperatures], means: pd.DataFrame | None = None, *,
-                       bearing: str = "", figure_number: str | None = "7.16", smooth_samples: int = 200,
-                       data_source: str = ""):
+                       bearing: str = "", figure_number: str | None = "7.16", data_source: str = ""):
     """(a) ring temperatures of one bearing at one clearance, the recordings of all speeds laid end to end
     in speed order (green blocks: the acceleration recordings); (b) mean ring temperatures against speed for
     every clearance of the bearing (``means``: columns ric_um, speed_hz, inner_c, outer_c).
@@ -88,15 +106,15 @@ def temperature_figure(series: Sequence[RingTemperatures], means: pd.DataFrame |
     for k, s in enumerate(ordered):
         t = start + s.time_s
         ax.axvspan(t[0], t[-1], **MEASUREMENT_SHADE, label="acceleration recorded" if k == 0 else None)
-        ax.plot(t, _smooth(s.inner_c, smooth_samples), color=RING_COLOURS["inner"],
-                label="inner ring (IR)" if k == 0 else None)
-        ax.plot(t, _smooth(s.outer_c, smooth_samples), color=RING_COLOURS["outer"],
+        ax.plot(t, s.inner_c, color=RING_COLOURS["inner"], label="inner ring (IR)" if k == 0 else None)
+        ax.plot(t, s.outer_c, color=RING_COLOURS["outer"],
                 label="outer ring (OR)" if k == 0 else None)
         ax.annotate(f"{s.speed_hz:g} Hz", (0.5 * (t[0] + t[-1]), 1.0), xycoords=("data", "axes fraction"),
                     ha="center", va="bottom", fontsize=8)
         start = t[-1] + gap
     ax.set_xlabel("time on the rig (s); recordings in speed order, gaps not recorded")
-    ax.set_ylabel(f"ring temperature (°C), {smooth_samples}-sample moving mean")
+    block = ordered[0].block_samples
+    ax.set_ylabel("ring temperature (°C)" + (f", means of {block} samples" if block > 1 else ""))
     ax.legend(loc="upper left")
     if means is not None and len(means):
         rics = sorted(means["ric_um"].unique())

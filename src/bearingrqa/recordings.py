@@ -6,8 +6,10 @@ header = line 1), so a user can find and fix the cell.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -17,6 +19,7 @@ OPTIONAL_COLUMNS = ("acc_horizontal", "v_ir", "v_or")
 MANIFEST_REQUIRED = ("bearing", "ric_um", "speed_hz", "path")
 MANIFEST_NUMERIC = ("ric_um", "speed_hz", "fs_hz", "mounted_ric_um")
 TRUTH_PREFIX = "true_"  # manifest columns holding a generated recording's true parameters
+CHUNK_ROWS = 1 << 18  # rows per streamed chunk: ~10 MB of floats for five columns
 RATE_TOLERANCE = 5e-3  # relative disagreement allowed between the manifest's fs_hz and the time column
 
 
@@ -50,42 +53,36 @@ class Recording:
         return self.v_ir is not None and self.v_or is not None
 
 
-def _numeric_column(frame: pd.DataFrame, column: str, path: Path, *, finite: bool = True) -> np.ndarray:
-    """Parse a text column to float, naming the first bad cell (non-numeric, empty, NaN or inf)."""
+def _numeric_column(frame: pd.DataFrame, column: str, path: Path, *, finite: bool = True,
+                    first_line: int = 2) -> np.ndarray:
+    """Parse a text column to float, naming the first bad cell (non-numeric, empty, NaN or inf);
+    ``first_line`` is the file line of the frame's first row."""
     raw = frame[column]
     values = pd.to_numeric(raw, errors="coerce").to_numpy(dtype=float)
     bad_text = np.flatnonzero(np.isnan(values) & raw.notna().to_numpy() & ~raw.str.strip().str.lower().isin(
         ["nan", "-nan", "+nan"]).to_numpy())
     if bad_text.size:
         row = int(bad_text[0])
-        raise RecordingError(path, f"non-numeric value {raw.iloc[row]!r}", column, row + 2)
+        raise RecordingError(path, f"non-numeric value {raw.iloc[row]!r}", column, row + first_line)
     if finite:
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             row = int(bad[0])
             shown = "empty" if pd.isna(raw.iloc[row]) else repr(raw.iloc[row])
-            raise RecordingError(path, f"value is {shown}: NaN, inf and empty cells are not allowed", column, row + 2)
+            raise RecordingError(path, f"value is {shown}: NaN, inf and empty cells are not allowed", column,
+                                 row + first_line)
     return values
 
 
-def _read_numeric_csv(path: Path) -> pd.DataFrame | None:
-    """Fast path: the whole file parsed as finite floats by pandas' C parser, or None if any cell is not
-    (then :func:`_read_text_csv` finds and names the bad cell)."""
-    try:
-        frame = pd.read_csv(path, dtype=float, skipinitialspace=True)
-    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError, FileNotFoundError):
-        return None
-    if frame.empty or not np.isfinite(frame.to_numpy()).all():
-        return None
-    frame.columns = [str(c).strip() for c in frame.columns]
-    return frame
+def _text_csv_options() -> dict[str, Any]:
+    return {"dtype": str, "skipinitialspace": True, "keep_default_na": False, "na_values": [""]}
 
 
 def _read_text_csv(path: Path) -> pd.DataFrame:
     if not path.is_file():
         raise RecordingError(path, "file does not exist")
     try:
-        frame = pd.read_csv(path, dtype=str, skipinitialspace=True, keep_default_na=False, na_values=[""])
+        frame = pd.read_csv(path, **_text_csv_options())
     except pd.errors.EmptyDataError:
         raise RecordingError(path, "file is empty") from None
     except pd.errors.ParserError as err:
@@ -150,67 +147,196 @@ def manifest_row(path: str | Path, bearing: str, ric_um: float, speed_hz: float)
     return hit.iloc[0].to_dict()
 
 
-def read_recording(
+def recording_columns(path: str | Path) -> list[str]:
+    """The header of a recording, checked: required columns present, no unknown column, thermistors paired."""
+    path = Path(path)
+    if not path.is_file():
+        raise RecordingError(path, "file does not exist")
+    try:
+        header = pd.read_csv(path, nrows=0, skipinitialspace=True)
+    except pd.errors.EmptyDataError:
+        raise RecordingError(path, "file is empty") from None
+    except pd.errors.ParserError as err:
+        raise RecordingError(path, f"malformed CSV ({err})") from None
+    columns = [str(c).strip() for c in header.columns]
+    missing = [c for c in REQUIRED_COLUMNS if c not in columns]
+    if missing:
+        raise RecordingError(path, f"missing required column(s) {missing}", missing[0])
+    extra = [c for c in columns if c not in REQUIRED_COLUMNS + OPTIONAL_COLUMNS]
+    if extra:
+        raise RecordingError(
+            path, f"unexpected column(s) {extra}; allowed: {list(REQUIRED_COLUMNS + OPTIONAL_COLUMNS)}", extra[0]
+        )
+    if ("v_ir" in columns) != ("v_or" in columns):
+        lone = "v_ir" if "v_ir" in columns else "v_or"
+        raise RecordingError(path, "thermistor voltages come in pairs: give both v_ir and v_or or neither", lone)
+    return columns
+
+
+@dataclass
+class Chunk:
+    """Consecutive rows of a recording: ``first_line`` is the file line of the first row (header = line 1)."""
+
+    first_line: int
+    columns: dict[str, np.ndarray]
+
+    def __len__(self) -> int:
+        return len(next(iter(self.columns.values())))
+
+
+def _parsed_chunks(path: Path, wanted: list[str] | None, chunk_rows: int
+                   ) -> Iterator[tuple[int, dict[str, np.ndarray]]]:
+    """(first line, {column: floats}) per chunk: pandas' fast float parser while every cell is a finite
+    number; from the first chunk it rejects on, the text parser that names the bad cell (or accepts what
+    the float parser would not, e.g. padded cells). ``wanted`` None reads every column and checks every
+    row's field count (``usecols`` would let extra fields pass)."""
+    select: dict[str, Any] = {"chunksize": chunk_rows}
+    if wanted is not None:
+        select["usecols"] = lambda c: str(c).strip() in wanted
+    first_line = 2
+    try:
+        with pd.read_csv(path, dtype=float, skipinitialspace=True, **select) as reader:
+            for frame in reader:
+                data = {str(c).strip(): frame[c].to_numpy(dtype=float) for c in frame.columns}
+                if not all(np.isfinite(v).all() for v in data.values()):
+                    break
+                yield first_line, data
+                first_line += len(frame)
+            else:
+                return
+    except pd.errors.ParserError as err:
+        raise RecordingError(path, f"malformed CSV ({err})") from None
+    except ValueError:  # a cell that is not a float: read on as text from this chunk
+        pass
+    try:
+        with pd.read_csv(path, skiprows=range(1, first_line - 1), **select, **_text_csv_options()) as reader:
+            for frame in reader:
+                frame.columns = [str(c).strip() for c in frame.columns]
+                yield first_line, {c: _numeric_column(frame, c, path, first_line=first_line) for c in frame.columns}
+                first_line += len(frame)
+    except pd.errors.ParserError as err:
+        raise RecordingError(path, f"malformed CSV ({err})") from None
+
+
+def iter_recording(
+    path: str | Path, columns: Sequence[str] | None = None, chunk_rows: int = CHUNK_ROWS
+) -> Iterator[Chunk]:
+    """Stream a recording in chunks of ``chunk_rows`` rows (memory O(chunk), whatever the length).
+
+    Every cell of the ``columns`` read (default: all) must be a finite number; ``time_s``, when read, must
+    increase strictly across the whole file. Errors name the file, the column and the line.
+    """
+    path = Path(path)
+    header = recording_columns(path)
+    wanted = None if columns is None else [c for c in columns if c in header]
+    last_time = -np.inf
+    for first_line, data in _parsed_chunks(path, wanted, chunk_rows):
+        if "time_s" in data:
+            time = data["time_s"]
+            previous = np.concatenate(([last_time], time[:-1]))
+            back = np.flatnonzero(time <= previous)
+            if back.size:
+                row = int(back[0])
+                raise RecordingError(path, f"time not strictly increasing ({previous[row]!r} then {time[row]!r})",
+                                     "time_s", first_line + row)
+            last_time = float(time[-1])
+        if len(next(iter(data.values()))):
+            yield Chunk(first_line, data)
+
+
+@dataclass
+class RecordingInfo:
+    """What a full pass over a recording establishes (validated): sample count, time span, rate, columns."""
+
+    path: Path
+    fs_hz: float
+    n_samples: int
+    first_time_s: float
+    last_time_s: float
+    measured_fs_hz: float
+    columns: list[str]
+
+    @property
+    def has_temperatures(self) -> bool:
+        return "v_ir" in self.columns and "v_or" in self.columns
+
+    @property
+    def duration_s(self) -> float:
+        return self.last_time_s - self.first_time_s
+
+
+def _weighted_median(values: Sequence[float], weights: Sequence[int]) -> float:
+    order = np.argsort(values)
+    cumulative = np.cumsum(np.asarray(weights, dtype=float)[order])
+    return float(np.asarray(values, dtype=float)[order][np.searchsorted(cumulative, 0.5 * cumulative[-1])])
+
+
+def scan_recording(
     path: str | Path,
     fs_hz: float,
     *,
     min_samples: int = 1,
     analysis_rate_hz: float | None = None,
     supply_voltage_v: float | None = None,
-) -> Recording:
-    """Read one recording and check it against the schema.
+    on_chunk: Callable[[Chunk], None] | None = None,
+    chunk_rows: int = CHUNK_ROWS,
+) -> RecordingInfo:
+    """Validate a whole recording in one streamed pass; ``on_chunk`` sees every checked chunk (reductions).
 
     ``min_samples`` is the length of one analysis window at ``analysis_rate_hz`` (default: ``fs_hz``);
     a recording that would be shorter after resampling is rejected. ``supply_voltage_v`` bounds the
-    thermistor voltages to (0, V_in).
+    thermistor voltages to (0, V_in). The sampling rate from the time column is the median step (the
+    step-count-weighted median of the chunks' medians) and must agree with ``fs_hz``.
     """
     path = Path(path)
-    fast = _read_numeric_csv(path)
-    frame = _read_text_csv(path) if fast is None else fast
-    missing = [c for c in REQUIRED_COLUMNS if c not in frame.columns]
-    if missing:
-        raise RecordingError(path, f"missing required column(s) {missing}", missing[0])
-    extra = [c for c in frame.columns if c not in REQUIRED_COLUMNS + OPTIONAL_COLUMNS]
-    if extra:
-        raise RecordingError(
-            path, f"unexpected column(s) {extra}; allowed: {list(REQUIRED_COLUMNS + OPTIONAL_COLUMNS)}", extra[0]
-        )
-    if ("v_ir" in frame.columns) != ("v_or" in frame.columns):
-        lone = "v_ir" if "v_ir" in frame.columns else "v_or"
-        raise RecordingError(path, "thermistor voltages come in pairs: give both v_ir and v_or or neither", lone)
-    if fast is None:
-        columns = {c: _numeric_column(frame, c, path) for c in frame.columns}
-    else:
-        columns = {c: frame[c].to_numpy(dtype=float) for c in frame.columns}
-    time = columns["time_s"]
-    steps = np.diff(time)
-    nonincreasing = np.flatnonzero(steps <= 0)
-    if nonincreasing.size:
-        row = int(nonincreasing[0]) + 1
-        raise RecordingError(path, f"time not strictly increasing ({time[row - 1]!r} then {time[row]!r})",
-                             "time_s", row + 2)
+    columns = recording_columns(path)
+    n, first_time, last_time = 0, float("nan"), float("nan")
+    medians, counts = [], []
+    for chunk in iter_recording(path, chunk_rows=chunk_rows):
+        time = chunk.columns["time_s"]
+        steps = np.diff(time if n == 0 else np.concatenate(([last_time], time)))
+        if steps.size:
+            medians.append(float(np.median(steps)))
+            counts.append(steps.size)
+        if n == 0:
+            first_time = float(time[0])
+        last_time = float(time[-1])
+        n += len(chunk)
+        if supply_voltage_v is not None:
+            for column in ("v_ir", "v_or"):
+                if column in chunk.columns:
+                    v = chunk.columns[column]
+                    out = np.flatnonzero((v <= 0) | (v >= supply_voltage_v))
+                    if out.size:
+                        raise RecordingError(path, f"divider voltage {v[out[0]]} V outside (0, {supply_voltage_v}) V",
+                                             column, chunk.first_line + int(out[0]))
+        if on_chunk is not None:
+            on_chunk(chunk)
     rate = analysis_rate_hz or fs_hz
     needed = int(np.ceil(min_samples * fs_hz / rate))
-    if len(time) < max(needed, 2):
+    if n < max(needed, 2):
         raise RecordingError(
-            path, f"recording has {len(time)} samples, shorter than one window ({min_samples} samples at "
+            path, f"recording has {n} samples, shorter than one window ({min_samples} samples at "
             f"{rate:g} Hz = {needed} samples at {fs_hz:g} Hz)", "time_s",
         )
-    measured = 1.0 / np.median(steps)
+    measured = 1.0 / _weighted_median(medians, counts)
     if abs(measured - fs_hz) > RATE_TOLERANCE * fs_hz:
         raise RecordingError(
             path, f"sampling rate from the time column is {measured:.6g} Hz, the manifest says {fs_hz:g} Hz", "time_s"
         )
-    if supply_voltage_v is not None:
-        for column in ("v_ir", "v_or"):
-            if column in columns:
-                out = np.flatnonzero((columns[column] <= 0) | (columns[column] >= supply_voltage_v))
-                if out.size:
-                    raise RecordingError(
-                        path, f"divider voltage {columns[column][out[0]]} V outside (0, {supply_voltage_v}) V",
-                        column, int(out[0]) + 2,
-                    )
+    return RecordingInfo(path, float(fs_hz), n, first_time, last_time, measured, columns)
+
+
+def read_recording(path: str | Path, fs_hz: float, **checks: Any) -> Recording:
+    """Read one whole recording into memory, checked as by :func:`scan_recording` (same keywords).
+
+    For small recordings, tests and notebooks; the workflow streams with :func:`scan_recording` and
+    :func:`iter_recording` instead, so its memory does not grow with the recording.
+    """
+    parts: list[Chunk] = []
+    info = scan_recording(path, fs_hz, on_chunk=parts.append, **checks)
+    columns = {c: np.concatenate([p.columns[c] for p in parts]) for c in info.columns}
     return Recording(
-        path=path, fs_hz=float(fs_hz), time_s=time, acc_vertical=columns["acc_vertical"],
+        path=info.path, fs_hz=float(fs_hz), time_s=columns["time_s"], acc_vertical=columns["acc_vertical"],
         acc_horizontal=columns.get("acc_horizontal"), v_ir=columns.get("v_ir"), v_or=columns.get("v_or"),
     )

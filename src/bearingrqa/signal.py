@@ -47,6 +47,12 @@ def resample_ratio(fs_in_hz: float, fs_out_hz: float, max_denominator: int = 10_
     return ratio.numerator, ratio.denominator
 
 
+def resampled_length(n_samples: int, fs_in_hz: float, fs_out_hz: float) -> int:
+    """Samples after resampling ``n_samples`` (``resample_poly``'s ceil(n·up/down))."""
+    up, down = resample_ratio(fs_in_hz, fs_out_hz)
+    return -((-n_samples * up) // down)
+
+
 def resample(series: np.ndarray, fs_in_hz: float, fs_out_hz: float) -> np.ndarray:
     """Resample to ``fs_out_hz`` with scipy's polyphase anti-aliasing resampler (no sample dropping)."""
     from scipy import signal as sps

@@ -82,11 +82,44 @@ def clearance_reduction_um(
     return expansion_per_k * np.asarray(delta_t_c, dtype=float) * pitch_diameter_mm * 1e3
 
 
+@dataclass
+class RingTemperatureMeans:
+    """Mean inner- and outer-ring temperatures (°C) of a recording streamed in chunks of divider voltages
+    (V); ΔT = mean(T_ir − T_or) = their difference."""
+
+    thermistor: Thermistor
+    sum_inner_c: float = 0.0
+    sum_outer_c: float = 0.0
+    count: int = 0
+
+    def add(self, v_ir: np.ndarray, v_or: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Take one chunk; returns its (inner, outer) temperatures in °C."""
+        inner, outer = self.thermistor.temperature_c(v_ir), self.thermistor.temperature_c(v_or)
+        self.sum_inner_c += float(np.sum(inner))
+        self.sum_outer_c += float(np.sum(outer))
+        self.count += inner.size
+        return inner, outer
+
+    @property
+    def inner_c(self) -> float:
+        return self.sum_inner_c / self.count if self.count else float("nan")
+
+    @property
+    def outer_c(self) -> float:
+        return self.sum_outer_c / self.count if self.count else float("nan")
+
+    @property
+    def delta_t_c(self) -> float:
+        return self.inner_c - self.outer_c
+
+
 def ring_temperature_difference(
     v_ir: np.ndarray, v_or: np.ndarray, thermistor: Thermistor
 ) -> float:
     """ΔT = mean(T_ir − T_or) in °C over a recording, from the two divider voltages in V."""
-    return float(np.mean(thermistor.temperature_c(v_ir) - thermistor.temperature_c(v_or)))
+    means = RingTemperatureMeans(thermistor)
+    means.add(np.asarray(v_ir, dtype=float), np.asarray(v_or, dtype=float))
+    return means.delta_t_c
 
 
 def study_delta_t() -> pd.DataFrame:
@@ -113,23 +146,24 @@ def clearance_reduction_tables(pitch_diameter_mm: float, expansion_per_k: float)
 
 def operating_clearance(
     mounted_ric_um: float,
-    v_ir: np.ndarray | None,
-    v_or: np.ndarray | None,
+    delta_t_c: float | None,
     thermal_cfg: dict[str, Any],
     pitch_diameter_mm: float,
 ) -> dict[str, float | str]:
-    """ΔT (°C), ΔRIC (µm) and operating clearance = mounted − ΔRIC (µm) of one recording.
+    """ΔT (°C), ΔRIC (µm) and operating clearance = mounted − ΔRIC (µm) of one recording, from its mean
+    ring temperature difference ``delta_t_c`` (:class:`RingTemperatureDifference`).
 
-    Without thermistor voltages the operating clearance is the mounted one, and ``thermal_basis`` says so.
+    Without temperatures (``delta_t_c`` None) the operating clearance is the mounted one, and
+    ``thermal_basis`` says so.
     """
-    if v_ir is None or v_or is None:
+    if delta_t_c is None:
         return {
             "delta_t_c": float("nan"),
             "delta_ric_um": 0.0,
             "operating_ric_um": float(mounted_ric_um),
             "thermal_basis": "no temperatures recorded: operating clearance = mounted clearance",
         }
-    delta_t = ring_temperature_difference(v_ir, v_or, Thermistor.from_config(thermal_cfg))
+    delta_t = float(delta_t_c)
     delta_ric = float(clearance_reduction_um(delta_t, pitch_diameter_mm, thermal_cfg["expansion_per_K"]))
     return {
         "delta_t_c": delta_t,

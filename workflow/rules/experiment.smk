@@ -11,6 +11,7 @@ rule validate_recording:
     params:
         meta=recording_meta,
         window=config["preprocessing"]["window_samples"],
+        window_step=config["preprocessing"]["window_step_samples"],
         analysis_rate_hz=config["experiment"]["analysis_rate_hz"],
         thermal=config["thermal"],
     priority: 10  # all checks are scheduled before any analysis job

@@ -44,6 +44,7 @@ rule fig_temperatures:
     params:
         bearing=FIG_BEARING,
         ric_um=25.0,  # the time-series panel shows the clearance nearest this (largest ΔT in Tables 7.3–7.7)
+        block_samples=200,  # the trace plots means of 200 samples (0.128 s at 1562.5 Hz)
         thermal=config["thermal"],
         data_source=DATA_SOURCE,
     threads: 1

@@ -1,7 +1,7 @@
 """Rule fig_experiment_recurrence: Figs 7.36–7.38, recurrence plots of the first window of the study's three
 cases, with the recording's own τ and m (results/windows/{rec}.nc) and the fixed-rate threshold of SPEC §8."""
 
-from bearingrqa.cube import read_cube
+from bearingrqa.cube import read_window
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.plots_experiment import recurrence_figure, recurrence_of_window
 from bearingrqa.plotstyle import save_figure
@@ -11,15 +11,14 @@ rec = snakemake.params.recurrence
 window = int(snakemake.params.window)
 source = "virtual rig, generated" if snakemake.params.data_source == "virtual-rig" else "measured"
 for k, (path, case) in enumerate(zip(snakemake.input, snakemake.params.cases, strict=True)):
-    ds = read_cube(path)
-    tau, m = int(ds.attrs["tau"]), int(ds.attrs["m"])
-    R, eps = recurrence_of_window(ds["acc_vertical"].isel(window=window).values, tau, m, rec["rate"], rec["norm"],
-                                  rec["theiler"])
-    info = (f"window {window} ({ds.sizes['sample']} samples), τ = {tau}, m = {m}, RR = {rec['rate']:g}, "
+    samples, attrs = read_window(path, window)
+    tau, m = int(attrs["tau"]), int(attrs["m"])
+    R, eps = recurrence_of_window(samples, tau, m, rec["rate"], rec["norm"], rec["theiler"])
+    info = (f"window {window} ({len(samples)} samples), τ = {tau}, m = {m}, RR = {rec['rate']:g}, "
             f"{rec['norm']} norm, ε = {eps:.3g}, Theiler w = {rec['theiler']}")
     title = (f"Recurrence plot, RIC = {case['ric_um']:g} µm, bearing {case['bearing']}, "
              f"f_s = {case['speed_hz']:g} Hz ({source})")
-    fig = recurrence_figure(R, dt_s=1.0 / float(ds.attrs["analysis_rate_hz"]), title=title,
+    fig = recurrence_figure(R, dt_s=1.0 / float(attrs["analysis_rate_hz"]), title=title,
                             figure_number=f"7.{36 + k}", info=info)
     save_figure(fig, [snakemake.output.png[k], snakemake.output.pdf[k]])
     log.info("%s: %s", path, info)

@@ -4,25 +4,24 @@ RIC 8 / 25 / 48 µm, or the nearest the run has), the first 12000 samples with t
 import json
 
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.pipeline import recording_head
 from bearingrqa.plots_experiment import normalised_series_figure
 from bearingrqa.plotstyle import save_figure
-from bearingrqa.recordings import read_recording
-from bearingrqa.signal import Preprocessing, condition, resample, zscore
+from bearingrqa.signal import Preprocessing
 
 log = setup_rule_logging(snakemake.log[0], "fig_series")
 settings = Preprocessing.from_config({"preprocessing": snakemake.params.preprocessing,
                                       "experiment": snakemake.params.experiment})
 source = "virtual rig, generated" if snakemake.params.data_source == "virtual-rig" else "measured"
+n_show = int(snakemake.params.n_show)
 for k, (path, summary_path) in enumerate(zip(snakemake.input.recordings, snakemake.input.validated, strict=True)):
     summary = json.load(open(summary_path))
-    rec = read_recording(path, summary["fs_hz"])
-    normalised = zscore(resample(rec.acc_vertical, rec.fs_hz, settings.analysis_rate_hz))
-    analysed = condition(rec.acc_vertical, rec.fs_hz, settings)
+    normalised, analysed = recording_head(path, summary["fs_hz"], settings, n_show)
     title = (f"Normalised vertical acceleration, RIC = {summary['ric_um']:g} µm (mounted "
              f"{summary['mounted_ric_um']:.1f} µm), bearing {summary['bearing']}, f_s = {summary['speed_hz']:g} Hz "
              f"= {60 * summary['speed_hz']:g} rpm ({source})")
     fig = normalised_series_figure(normalised, settings.analysis_rate_hz, filtered=analysed,
-                                   window_samples=settings.window_samples, n_show=int(snakemake.params.n_show),
+                                   window_samples=settings.window_samples, n_show=n_show,
                                    title=title, figure_number=f"7.{33 + k}")
     save_figure(fig, [snakemake.output.png[k], snakemake.output.pdf[k]])
     log.info("%s -> %s", path, snakemake.output.png[k])

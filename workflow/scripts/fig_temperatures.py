@@ -1,35 +1,39 @@
-"""Rule fig_temperatures: Fig 7.16, ring temperatures of one bearing from its thermistor voltages (SPEC §5)."""
+"""Rule fig_temperatures: Fig 7.16, ring temperatures of one bearing from its thermistor voltages (SPEC §5).
+
+Each recording is streamed once (time and voltages only): its mean ring temperatures for panel (b) and,
+for the clearance shown in panel (a), a trace of block means."""
 
 import json
 
 import pandas as pd
 
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_experiment import RingTemperatures, nearest, temperature_figure
+from bearingrqa.plots_experiment import TemperatureTrace, nearest, temperature_figure
 from bearingrqa.plotstyle import save_figure
-from bearingrqa.recordings import read_recording
-from bearingrqa.thermal import Thermistor
+from bearingrqa.recordings import iter_recording
+from bearingrqa.thermal import RingTemperatureMeans, Thermistor
 
 log = setup_rule_logging(snakemake.log[0], "fig_temperatures")
 thermistor = Thermistor.from_config(snakemake.params.thermal)
+summaries = [json.load(open(p)) for p in snakemake.input.validated]
+with_temperatures = [(path, s) for path, s in zip(snakemake.input.recordings, summaries, strict=True)
+                     if s["has_temperatures"]]
+shown_ric = nearest([s["ric_um"] for _, s in with_temperatures], [snakemake.params.ric_um])[0] \
+    if with_temperatures else None
 series, means = [], []
-for path, summary_path in zip(snakemake.input.recordings, snakemake.input.validated, strict=True):
-    summary = json.load(open(summary_path))
-    rec = read_recording(path, summary["fs_hz"])
-    if not rec.has_temperatures:
-        log.info("%s: no thermistor voltages", path)
-        continue
-    temps = RingTemperatures.from_voltages(summary["speed_hz"], summary["ric_um"], rec.time_s, rec.v_ir, rec.v_or,
-                                           thermistor)
-    series.append(temps)
-    means.append({"ric_um": temps.ric_um, "speed_hz": temps.speed_hz, "inner_c": float(temps.inner_c.mean()),
-                  "outer_c": float(temps.outer_c.mean())})
-shown = []
-if series:
-    ric = nearest([s.ric_um for s in series], [snakemake.params.ric_um])[0]
-    shown = [s for s in series if s.ric_um == ric]
-fig = temperature_figure(shown, pd.DataFrame(means), bearing=snakemake.params.bearing,
+for path, summary in with_temperatures:
+    recording_means = RingTemperatureMeans(thermistor)
+    trace = TemperatureTrace(snakemake.params.block_samples) if summary["ric_um"] == shown_ric else None
+    for chunk in iter_recording(path, ["time_s", "v_ir", "v_or"]):
+        inner, outer = recording_means.add(chunk.columns["v_ir"], chunk.columns["v_or"])
+        if trace is not None:
+            trace.add(chunk.columns["time_s"], inner, outer)
+    means.append({"ric_um": summary["ric_um"], "speed_hz": summary["speed_hz"], "inner_c": recording_means.inner_c,
+                  "outer_c": recording_means.outer_c})
+    if trace is not None:
+        series.append(trace.finish(summary["speed_hz"], summary["ric_um"]))
+fig = temperature_figure(series, pd.DataFrame(means), bearing=snakemake.params.bearing,
                          data_source=snakemake.params.data_source)
 save_figure(fig, [snakemake.output.png, snakemake.output.pdf])
-log.info("bearing %s: %d recordings with temperatures, %d shown in the time-series panel", snakemake.params.bearing,
-         len(series), len(shown))
+log.info("bearing %s: %d of %d recordings with temperatures, %d shown in the time-series panel",
+         snakemake.params.bearing, len(means), len(summaries), len(series))

@@ -5,7 +5,7 @@ checked against the stored RQA of the recording, so the table is exactly what th
 
 import numpy as np
 
-from bearingrqa.cube import read_cube
+from bearingrqa.cube import read_cube, read_window
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.plots_experiment import one_window_table
 from bearingrqa.rqa import QUANTIFIERS, RQASettings, rqa_window
@@ -16,12 +16,12 @@ STUDY_TABLE_4_1 = {"DET": 0.9120, "L": 5.725, "L_max": 2983, "ENTR": 0.281, "LAM
                    "V_max": 24, "T1": 20.1351, "T2": 70.9559, "RPDE": 0.6292, "CLS": 0.5726, "TRANS": 0.5521}
 
 log = setup_rule_logging(snakemake.log[0], "table_4_1")
-windows = read_cube(snakemake.input.windows)
 stored = read_cube(snakemake.input.rqa)
 w = int(snakemake.params.window)
-tau, m = int(windows.attrs["tau"]), int(windows.attrs["m"])
+window, attrs = read_window(snakemake.input.windows, w)
+tau, m = int(attrs["tau"]), int(attrs["m"])
 settings = RQASettings.from_config({"recurrence": snakemake.params.recurrence, "rqa": snakemake.params.rqa})
-values = rqa_window(windows["acc_vertical"].isel(window=w).values, settings, tau, m)
+values = rqa_window(window, settings, tau, m)
 for q in QUANTIFIERS:
     cube_value = float(stored[q].isel(window=w))
     if not np.isclose(values[q], cube_value, rtol=1e-12, atol=0, equal_nan=True):
