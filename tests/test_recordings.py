@@ -119,3 +119,70 @@ def test_manifest_problems(tmp_path):
         read_manifest(write_manifest(tmp_path, [["B01", 8, "fast", "r1.csv"]]))
     with pytest.raises(RecordingError, match="does not exist"):
         read_manifest(tmp_path / "nope.csv")
+
+
+# ---- streamed reading: checks hold across chunk borders ---------------------------------------------------
+def test_chunks_reassemble_the_file_and_select_columns(tmp_path):
+    from bearingrqa.recordings import iter_recording
+
+    path = write_recording(tmp_path / "r.csv", n=1000, v_ir=2.6, v_or=2.5)
+    whole = pd.read_csv(path)
+    chunks = list(iter_recording(path, chunk_rows=64))
+    assert [c.first_line for c in chunks] == list(range(2, 1002, 64))
+    for column in whole.columns:
+        np.testing.assert_array_equal(np.concatenate([c.columns[column] for c in chunks]), whole[column])
+    only = list(iter_recording(path, ["acc_vertical"], chunk_rows=300))
+    assert all(list(c.columns) == ["acc_vertical"] for c in only) and sum(len(c) for c in only) == 1000
+
+
+@pytest.mark.parametrize("row", [5, 63, 64, 65, 700])  # data row (0-based); chunks of 64 rows
+def test_bad_cell_in_a_later_chunk_names_its_line(tmp_path, row):
+    path = write_recording(tmp_path / "r.csv", n=1000)
+    lines = path.read_text().splitlines()
+    lines[row + 1] = lines[row + 1].split(",")[0] + ",abc"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(RecordingError, match=rf"column 'acc_vertical', line {row + 2}: non-numeric value 'abc'"):
+        read_recording(path, FS, chunk_rows=64)
+
+
+def test_nan_and_time_step_back_across_a_chunk_border(tmp_path):
+    path = tmp_path / "r.csv"
+    t = np.arange(1000) / FS
+    acc = np.zeros(1000)
+    acc[130] = np.nan
+    pd.DataFrame({"time_s": t, "acc_vertical": acc}).to_csv(path, index=False)
+    with pytest.raises(RecordingError, match=r"column 'acc_vertical', line 132: value is empty"):
+        read_recording(path, FS, chunk_rows=64)
+    t[128] = t[127]  # first row of the third chunk repeats the last time of the second
+    pd.DataFrame({"time_s": t, "acc_vertical": np.zeros(1000)}).to_csv(path, index=False)
+    with pytest.raises(RecordingError, match=r"column 'time_s', line 130: time not strictly increasing"):
+        read_recording(path, FS, chunk_rows=64)
+
+
+def test_voltage_out_of_range_in_a_later_chunk(tmp_path):
+    v = np.full(1000, 2.5)
+    v[900] = 5.2
+    path = write_recording(tmp_path / "r.csv", n=1000, v_ir=v, v_or=2.5)
+    with pytest.raises(RecordingError, match=r"column 'v_ir', line 902: divider voltage 5.2 V outside"):
+        read_recording(path, FS, supply_voltage_v=5.0, chunk_rows=64)
+
+
+def test_rate_from_chunks_tolerates_rounded_times(tmp_path):
+    """Times printed to 1 µs at 20 kHz jitter each step by up to 2 %; the median step is still exact."""
+    from bearingrqa.recordings import scan_recording
+
+    path = tmp_path / "r.csv"
+    t = np.round(np.arange(50_003) / 20_000.0 + 600.0, 6)
+    pd.DataFrame({"time_s": t, "acc_vertical": np.sin(t)}).to_csv(path, index=False)
+    info = scan_recording(path, 20_000.0, chunk_rows=1000)
+    assert info.n_samples == 50_003 and info.measured_fs_hz == pytest.approx(20_000.0, rel=1e-9)
+    with pytest.raises(RecordingError, match="sampling rate"):
+        scan_recording(path, 19_000.0, chunk_rows=1000)
+
+
+def test_padded_cells_are_read(tmp_path):
+    path = tmp_path / "r.csv"
+    rows = "\n".join(f" {i / FS:.8f} , {np.sin(i):.6f} " for i in range(3200))
+    path.write_text("time_s , acc_vertical\n" + rows + "\n")
+    rec = read_recording(path, FS, min_samples=3000)
+    assert len(rec.acc_vertical) == 3200 and rec.acc_vertical[1] == pytest.approx(np.sin(1), abs=1e-6)

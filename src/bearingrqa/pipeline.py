@@ -27,7 +27,7 @@ QUANTIFIER_UNITS = {
 
 
 WINDOW_ATTRS = {"units": "1", "long_name": "z-scored, low-passed ÿ"}
-RQA_BLOCK_WINDOWS = 256  # windows read and analysed at a time: 6 MB of samples
+RQA_BLOCK_WINDOWS = 256  # windows read and processed at a time: 6 MB of samples
 
 
 def prepare_windows(
@@ -43,10 +43,12 @@ def prepare_windows(
 def prepare_recording(
     path: str | Path, fs_hz: float, settings: Preprocessing, embedding: EmbeddingSettings,
     estimate_max_samples: int, out_path: str | Path, attrs: dict[str, Any], chunk_rows: int = CHUNK_ROWS,
+    block_windows: int = RQA_BLOCK_WINDOWS,
 ) -> tuple[int, EmbeddingResult]:
     """Stream one recording CSV into its windows file: read ``acc_vertical`` chunk by chunk, resample,
     low-pass, cut, write each window as it completes, z-score them in place once μ and σ are known, and
-    estimate (τ, m) from the first ``estimate_max_samples``. Memory does not grow with the recording.
+    estimate (τ, m) from the first ``estimate_max_samples``. Memory does not grow with the recording: one
+    chunk of rows, one window with its margins, ``block_windows`` windows while z-scoring.
     Returns (windows written, embedding)."""
     conditioner = StreamConditioner(fs_hz, settings, head_samples=estimate_max_samples)
     with RowWriter(out_path, "acc_vertical", ("window", "sample"), settings.window_samples,
@@ -59,7 +61,7 @@ def prepare_recording(
         if writer.n_rows == 0:
             raise RecordingError(path, f"{conditioner.n_samples} samples at {settings.analysis_rate_hz:g} Hz: "
                                  f"shorter than one window of {settings.window_samples}", "acc_vertical")
-        writer.transform(conditioner.normalise)
+        writer.transform(conditioner.normalise, block_windows)
         result = estimate_embedding(conditioner.head()[1], embedding)
         ds = windows_metadata(writer.n_rows, result, settings, attrs)
         writer.commit(ds)

@@ -226,7 +226,7 @@ class StreamConditioner:
         keep_from = self._next_window * s.window_step_samples - self._settle
         if self.head_samples and self._head is None:
             keep_from = 0
-        keep_from = max(keep_from, self._buffer_start)
+        keep_from = min(max(keep_from, self._buffer_start), self._available)  # contiguous, even across gaps
         self._buffer = self._buffer[keep_from - self._buffer_start:]
         self._buffer_start = keep_from
         return out
