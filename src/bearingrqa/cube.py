@@ -6,6 +6,7 @@ import hashlib
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -87,6 +88,21 @@ def read_window(path: str | os.PathLike, window: int, variable: str = "acc_verti
         return ds[variable].isel(window=window).values, dict(ds.attrs)
 
 
+CHUNK_CACHE_BYTES = 4 * 2**20  # HDF5 chunk cache per streamed variable (netCDF's default, 64 MiB, fills up)
+
+
+def iter_row_blocks(path: str | os.PathLike, variable: str, block_rows: int) -> Iterator[np.ndarray]:
+    """Blocks of ``block_rows`` rows of a 2-D variable, in order; memory O(block), whatever the file's size."""
+    import netCDF4
+
+    with netCDF4.Dataset(path) as nc:
+        nc.set_auto_mask(False)
+        var = nc[variable]
+        var.set_var_chunk_cache(size=CHUNK_CACHE_BYTES)
+        for start in range(0, var.shape[0], block_rows):
+            yield var[start:start + block_rows]
+
+
 class RowWriter:
     """An atomic NetCDF file whose 2-D variable (``row`` × ``column`` dims) is written row by row, so the
     rows never have to be in memory together (netCDF4, unlimited row dimension). The small variables and
@@ -105,6 +121,7 @@ class RowWriter:
         self._nc.createDimension(dims[1], n_columns)
         self._var = self._nc.createVariable(variable, "f8", dims, chunksizes=(rows_per_chunk, n_columns))
         self._var.setncatts(_netcdf_safe(attrs or {}))
+        self._var.set_var_chunk_cache(size=CHUNK_CACHE_BYTES)
         self.n_rows = 0
 
     def append(self, row: np.ndarray) -> None:

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from bearingrqa.cube import RowWriter
+from bearingrqa.cube import RowWriter, iter_row_blocks
 from bearingrqa.embedding import EmbeddingResult, EmbeddingSettings, estimate_embedding
 from bearingrqa.recordings import CHUNK_ROWS, Chunk, RecordingError, iter_recording, scan_recording
 from bearingrqa.rqa import OUTPUTS, RQASettings, rqa_windows, settings_attrs
@@ -152,10 +152,10 @@ def rqa_windows_file(path: str | Path, settings: RQASettings, threads: int = 1,
     """:func:`rqa_dataset` of a windows file, read ``block_windows`` at a time (memory independent of the
     recording's length), with the file's τ and m; also returns the windows file's attributes."""
     with xr.open_dataset(path, engine="netcdf4") as windows:
-        tau, m, n = int(windows.attrs["tau"]), int(windows.attrs["m"]), windows.sizes["window"]
-        parts = [rqa_windows(windows["acc_vertical"][i:i + block_windows].values, settings, tau, m, threads)
-                 for i in range(0, n, block_windows)]
         attrs = dict(windows.attrs)
+    tau, m = int(attrs["tau"]), int(attrs["m"])
+    parts = [rqa_windows(block, settings, tau, m, threads)
+             for block in iter_row_blocks(path, "acc_vertical", block_windows)]
     values = {name: np.concatenate([part[name] for part in parts]) for name in OUTPUTS}
     return _quantifier_dataset(values, tau, m, settings), attrs
 

@@ -17,7 +17,8 @@ rule validate_recording:
     priority: 10  # all checks are scheduled before any analysis job
     threads: 1
     resources:
-        mem_mb=lambda wc, input: 300 + int(2.5 * input.size_mb),
+        # streamed: measured peak 0.22 GB for 10 and for 60 minutes at 20 kHz (benchmarks/bench_memory.py)
+        mem_mb=500,
         runtime=lambda wc, input: 2 + int(input.size_mb / 100),
     group: "recording"
     benchmark:
@@ -61,7 +62,7 @@ rule prepare_recording:
         analysis_rate_hz=config["experiment"]["analysis_rate_hz"],
     threads: 1
     resources:
-        mem_mb=lambda wc, input: 400 + int(2.5 * input.size_mb),
+        mem_mb=600,  # streamed: measured peak 0.26–0.29 GB, 10 and 60 minutes at 20 kHz
         runtime=lambda wc, input: 2 + int(input.size_mb / 100),
     group: "recording"
     benchmark:
@@ -84,7 +85,7 @@ rule rqa_recording:
         rqa=config["rqa"],
     threads: 1
     resources:
-        mem_mb=lambda wc, input: 600 + int(4 * input.size_mb),
+        mem_mb=600,  # windows read 256 at a time: measured peak 0.24–0.28 GB up to 1875 windows
         runtime=lambda wc, input: 2 + int(input.size_mb / 5),
     group: "recording"
     benchmark:

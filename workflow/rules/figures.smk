@@ -49,7 +49,7 @@ rule fig_temperatures:
         data_source=DATA_SOURCE,
     threads: 1
     resources:
-        mem_mb=lambda wc, input: 500 + int(1.0 * input.size_mb),
+        mem_mb=600,  # streams each recording's time and voltages: measured peak 0.28 GB
         runtime=15,
     benchmark:
         "results/benchmarks/fig_temperatures.tsv"
@@ -126,7 +126,7 @@ rule fig_series:
         data_source=DATA_SOURCE,
     threads: 1
     resources:
-        mem_mb=lambda wc, input: 1000 + int(2.5 * input.size_mb),
+        mem_mb=800,  # streams each recording once: measured peak 0.31 GB
         runtime=10,
     benchmark:
         "results/benchmarks/fig_series.tsv"

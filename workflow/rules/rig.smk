@@ -12,7 +12,9 @@ rule rig_bearing:
         seed=config["seed"],
     threads: 1
     resources:
-        mem_mb=1000,
+        # the rig generates a recording in memory: measured 0.26 GB + 137 bytes per sample (0.39 GB for
+        # 937 500 samples), requested with 50 % margin
+        mem_mb=int(400 + 2.1e-4 * config["rig"]["n_samples"]),
         runtime=lambda wc: 5 + int(
             0.1  # 0.045 s per simulated second, x2
             * len(config["rig"]["ric_um"]) * len(config["rig"]["speeds_hz"])

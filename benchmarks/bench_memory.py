@@ -1,0 +1,116 @@
+"""Benchmark: peak memory of the jobs that read recordings, on long recordings.
+
+    .venv/bin/python benchmarks/bench_memory.py --minutes 10 60 --fs 20000 [--workdir DIR] [--keep]
+
+Builds a scratch copy of the workflow whose manifest lists synthetic recordings (sines, noise and
+thermistor voltages in every column of the schema; not the virtual rig, which is far slower), one per
+duration, all of one bearing, and runs every rule that reads a recording or a whole windows file with
+``snakemake -j1``: validate_recording, prepare_recording, rqa_recording, experiment_cube, fig_temperatures,
+fig_series, table_4_1 and fig_experiment_recurrence. Each job logs its own peak resident memory
+(``ru_maxrss`` of the job's Python process, written by ``bearingrqa.logs`` when the job ends); the table
+lists it per job with the job's wall time and the recording's CSV size. Memory must not grow with the
+duration: compare the rows of the short and the long recording.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from bearingrqa.thermal import Thermistor
+
+REPO = Path(__file__).resolve().parents[1]
+TARGETS = ["results/rqa/experiment.nc", "fig_temperatures", "fig_series", "table_4_1", "fig_experiment_recurrence"]
+PEAK = re.compile(r"job ended after ([0-9.]+) s, peak memory ([0-9]+) MB")
+
+
+def write_recording(path: Path, fs_hz: float, minutes: float, seed: int, rows_per_write: int = 1_000_000) -> None:
+    """A recording of ``minutes`` at ``fs_hz`` in the CSV schema, written a block of rows at a time."""
+    rng = np.random.default_rng(seed)
+    therm = Thermistor()
+    n = int(round(minutes * 60 * fs_hz))
+    with open(path, "w") as fh:
+        for lo in range(0, n, rows_per_write):
+            t = np.arange(lo, min(n, lo + rows_per_write)) / fs_hz
+            acc = (np.sin(2 * np.pi * 30.0 * t) + 0.4 * np.sin(2 * np.pi * 153.5 * t + 1.0)
+                   + 0.3 * np.sin(2 * np.pi * 450.0 * t) + 0.3 * rng.normal(size=t.size))
+            frame = pd.DataFrame({
+                "time_s": t, "acc_vertical": acc, "acc_horizontal": 0.7 * acc + 0.1 * rng.normal(size=t.size),
+                "v_ir": therm.voltage(32.0 + 0.01 * rng.normal(size=t.size)),
+                "v_or": therm.voltage(29.5 + 0.01 * rng.normal(size=t.size)),
+            })
+            frame.to_csv(fh, index=False, header=lo == 0, float_format="%.10g")
+
+
+def scratch_workflow(root: Path, fs_hz: float, minutes: list[float]) -> dict[str, float]:
+    """A copy of the workflow analysing the synthetic recordings; returns {recording file: CSV size in MB}."""
+    for name in ("Snakefile", "workflow", "config"):
+        src = REPO / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    data = root / "data"
+    data.mkdir()
+    rows, sizes = [], {}
+    for k, duration in enumerate(minutes):
+        name = f"long_{duration:g}min.csv"
+        t0 = time.perf_counter()
+        write_recording(data / name, fs_hz, duration, seed=k)
+        sizes[name] = (data / name).stat().st_size / 1e6
+        print(f"wrote {name}: {sizes[name]:.0f} MB in {time.perf_counter() - t0:.0f} s", flush=True)
+        rows.append({"bearing": "L1", "ric_um": 8.0 + 20.0 * k, "speed_hz": 10.0, "path": name, "fs_hz": fs_hz})
+    pd.DataFrame(rows).to_csv(data / "manifest.csv", index=False)
+    (root / "config" / "long.yaml").write_text(yaml.safe_dump({"experiment": {"manifest": "data/manifest.csv"}}))
+    return sizes
+
+
+def peaks(root: Path) -> pd.DataFrame:
+    found = []
+    for log in sorted((root / "logs").rglob("*.log")):
+        match = PEAK.search(log.read_text())
+        if match:
+            found.append({"job": str(log.relative_to(root / "logs")), "wall_s": float(match[1]),
+                          "peak_mb": int(match[2])})
+    return pd.DataFrame(found)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--minutes", type=float, nargs="+", default=[10.0, 60.0])
+    parser.add_argument("--fs", type=float, default=20_000.0, help="sampling rate of the recordings (Hz)")
+    parser.add_argument("--workdir", type=Path, default=None)
+    parser.add_argument("--keep", action="store_true", help="keep the scratch directory")
+    args = parser.parse_args()
+    root = Path(tempfile.mkdtemp(prefix="bearingrqa-memory-", dir=args.workdir))
+    try:
+        sizes = scratch_workflow(root, args.fs, args.minutes)
+        t0 = time.perf_counter()
+        cmd = [sys.executable, "-m", "snakemake", *TARGETS, "-j1", "--configfile", "config/long.yaml",
+               "--quiet", "rules"]
+        subprocess.run(cmd, cwd=root, check=True, env={**os.environ, "PYTHONPATH": str(REPO / "src")})
+        table = peaks(root)
+        print(f"\nmachine: {platform.node()} {platform.machine()}, {os.cpu_count()} CPUs, Python "
+              f"{platform.python_version()}; recordings at {args.fs:g} Hz: "
+              + ", ".join(f"{name} {mb:.0f} MB" for name, mb in sizes.items())
+              + f"; snakemake -j1 took {time.perf_counter() - t0:.0f} s")
+        print(table.to_string(index=False))
+        print(f"largest peak: {table['peak_mb'].max()} MB")
+    finally:
+        if args.keep:
+            print(f"kept {root}")
+        else:
+            shutil.rmtree(root, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
