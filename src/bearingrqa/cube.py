@@ -149,7 +149,7 @@ class RowWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is not None or self._tmp.exists():
+        if self._tmp.exists():  # not committed: an exception, or the block ended without commit
             self.abort()
 
 

@@ -78,11 +78,12 @@ def _text_csv_options() -> dict[str, Any]:
     return {"dtype": str, "skipinitialspace": True, "keep_default_na": False, "na_values": [""]}
 
 
-def _read_text_csv(path: Path) -> pd.DataFrame:
+def _read_text_csv(path: Path, nrows: int | None = None) -> pd.DataFrame:
+    """The CSV as text cells with stripped column names (``nrows`` 0: the header only)."""
     if not path.is_file():
         raise RecordingError(path, "file does not exist")
     try:
-        frame = pd.read_csv(path, **_text_csv_options())
+        frame = pd.read_csv(path, nrows=nrows, **_text_csv_options())
     except pd.errors.EmptyDataError:
         raise RecordingError(path, "file is empty") from None
     except pd.errors.ParserError as err:
@@ -150,15 +151,7 @@ def manifest_row(path: str | Path, bearing: str, ric_um: float, speed_hz: float)
 def recording_columns(path: str | Path) -> list[str]:
     """The header of a recording, checked: required columns present, no unknown column, thermistors paired."""
     path = Path(path)
-    if not path.is_file():
-        raise RecordingError(path, "file does not exist")
-    try:
-        header = pd.read_csv(path, nrows=0, skipinitialspace=True)
-    except pd.errors.EmptyDataError:
-        raise RecordingError(path, "file is empty") from None
-    except pd.errors.ParserError as err:
-        raise RecordingError(path, f"malformed CSV ({err})") from None
-    columns = [str(c).strip() for c in header.columns]
+    columns = list(_read_text_csv(path, nrows=0).columns)
     missing = [c for c in REQUIRED_COLUMNS if c not in columns]
     if missing:
         raise RecordingError(path, f"missing required column(s) {missing}", missing[0])
@@ -240,8 +233,9 @@ def iter_recording(
                 raise RecordingError(path, f"time not strictly increasing ({previous[row]!r} then {time[row]!r})",
                                      "time_s", first_line + row)
             last_time = float(time[-1])
-        if len(next(iter(data.values()))):
-            yield Chunk(first_line, data)
+        chunk = Chunk(first_line, data)
+        if len(chunk):
+            yield chunk
 
 
 @dataclass

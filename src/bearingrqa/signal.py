@@ -72,14 +72,20 @@ def zscore(series: np.ndarray) -> np.ndarray:
     return (s - s.mean()) / sd
 
 
-def lowpass(series: np.ndarray, fs_hz: float, cutoff_hz: float, order: int = 4) -> np.ndarray:
-    """Zero-phase Butterworth low-pass (second-order sections, ``sosfiltfilt``)."""
+def lowpass_sos(fs_hz: float, cutoff_hz: float, order: int = 4) -> np.ndarray:
+    """Butterworth low-pass as second-order sections; the cut-off must lie in (0, fs/2) Hz."""
     from scipy import signal as sps
 
     if not 0 < cutoff_hz < fs_hz / 2:
         raise ValueError(f"low-pass cut-off {cutoff_hz} Hz must lie in (0, {fs_hz / 2}) Hz")
-    sos = sps.butter(order, cutoff_hz, btype="lowpass", fs=fs_hz, output="sos")
-    return sps.sosfiltfilt(sos, np.asarray(series, dtype=float))
+    return sps.butter(order, cutoff_hz, btype="lowpass", fs=fs_hz, output="sos")
+
+
+def lowpass(series: np.ndarray, fs_hz: float, cutoff_hz: float, order: int = 4) -> np.ndarray:
+    """Zero-phase Butterworth low-pass (second-order sections, ``sosfiltfilt``)."""
+    from scipy import signal as sps
+
+    return sps.sosfiltfilt(lowpass_sos(fs_hz, cutoff_hz, order), np.asarray(series, dtype=float))
 
 
 def n_windows(n_samples: int, window: int, step: int) -> int:

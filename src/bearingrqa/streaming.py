@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bearingrqa.signal import Preprocessing, resample_ratio
+from bearingrqa.signal import Preprocessing, lowpass_sos, resample_ratio, resampled_length
 
 SETTLE_TOLERANCE = 1e-18  # decay of the filter's slowest pole over the segment margin
 
@@ -43,6 +43,7 @@ class PolyphaseResampler:
     def __init__(self, fs_in_hz: float, fs_out_hz: float):
         from scipy import signal as sps
 
+        self.fs_in_hz, self.fs_out_hz = float(fs_in_hz), float(fs_out_hz)
         self.up, self.down = resample_ratio(fs_in_hz, fs_out_hz)
         self.identity = self.up == self.down
         self.n_in = 0  # inputs fed so far
@@ -90,7 +91,7 @@ class PolyphaseResampler:
 
     def finish(self) -> np.ndarray:
         """The remaining output samples (the recording's end padded with zeros, as resample_poly does)."""
-        n_out = _ceil_div(self.n_in * self.up, self.down)  # = signal.resampled_length
+        n_out = resampled_length(self.n_in, self.fs_in_hz, self.fs_out_hz)
         if self.identity:
             return np.empty(0)
         last_input = ((n_out - 1 + self.delay) * self.down) // self.up
@@ -173,15 +174,10 @@ class StreamConditioner:
     _finished: bool = field(init=False, default=False)
 
     def __post_init__(self) -> None:
-        from scipy import signal as sps
-
         s = self.settings
         self._resampler = PolyphaseResampler(self.fs_hz, s.analysis_rate_hz)
         if s.lowpass_hz:
-            if not 0 < s.lowpass_hz < s.analysis_rate_hz / 2:
-                raise ValueError(f"low-pass cut-off {s.lowpass_hz} Hz must lie in (0, {s.analysis_rate_hz / 2}) Hz")
-            self._sos = sps.butter(s.filter_order, s.lowpass_hz, btype="lowpass", fs=s.analysis_rate_hz,
-                                   output="sos")
+            self._sos = lowpass_sos(s.analysis_rate_hz, s.lowpass_hz, s.filter_order)
             self._settle = settle_samples(self._sos)
         else:
             self._sos, self._settle = None, 0
