@@ -66,6 +66,7 @@ rule report_notebook:
         parameters=lambda w: REPORT_PARAMETERS[w.notebook],
         kernel="python3",
         timeout_s=600,  # per cell
+        kernel_start_attempts=3,  # kernels racing for ports at -j2 die at start; a fresh one is started
     threads: 1
     resources:
         mem_mb=2000,
