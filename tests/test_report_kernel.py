@@ -10,6 +10,7 @@ import textwrap
 
 import nbformat
 import pytest
+from nbclient.exceptions import DeadKernelError
 from papermill.exceptions import PapermillExecutionError
 
 from bearingrqa.report import execute_notebook, export_html, is_kernel_start_failure
@@ -25,6 +26,8 @@ LAUNCHER = textwrap.dedent("""
     if starts <= fail_starts:
         sys.stderr.write(f"zmq.error.ZMQError: Address already in use (simulated, start {starts})\\n")
         sys.exit(1)
+    sys.stderr.write(f"launcher: start {starts} runs ipykernel\\n")
+    sys.stderr.flush()
     from ipykernel import kernelapp
     sys.argv = [sys.argv[0], *sys.argv[3:]]
     kernelapp.launch_new_instance()
@@ -92,6 +95,16 @@ def test_a_failing_cell_is_not_retried(tmp_path, flaky_kernel):
         execute_notebook(nb, tmp_path / "out.ipynb", {}, kernel_name=kernel, cwd=tmp_path, attempts=3)
     assert starts.read_text() == "1"
     assert not is_kernel_start_failure(ValueError("Kernel died before replying to kernel_info"))
+
+
+def test_a_kernel_dying_mid_run_is_not_retried_and_its_stderr_is_logged(tmp_path, flaky_kernel, caplog):
+    kernel, starts = flaky_kernel(fail_starts=0)
+    nb = _notebook(tmp_path / "in.ipynb", "import os\nos._exit(3)")
+    with caplog.at_level(logging.ERROR, logger="bearingrqa.report"), pytest.raises(DeadKernelError):
+        execute_notebook(nb, tmp_path / "out.ipynb", {}, kernel_name=kernel, cwd=tmp_path, attempts=3)
+    assert starts.read_text() == "1"
+    errors = [r.getMessage() for r in caplog.records if r.levelno == logging.ERROR]
+    assert any("kernel stderr" in e and "launcher: start 1 runs ipykernel" in e for e in errors), errors
 
 
 def test_export_html_hides_code_keeps_output(tmp_path):

@@ -4,8 +4,8 @@ Starting a Jupyter kernel is racy when several start at once (``snakemake -j2`` 
 side): jupyter_client picks free TCP ports by binding and releasing them, so two kernels can be handed the same
 port and one of them dies before it answers ``kernel_info`` (nteract/papermill#511). Nothing of the notebook has
 run at that point, so :func:`execute_notebook` starts a fresh kernel, with fresh ports, up to ``attempts`` times.
-The kernel process's own stderr goes to a temporary file and into the log when a start fails, so the cause of a
-dead kernel is never lost.
+The kernel process's own stderr goes to a temporary file and into the log when a start or a run fails (at debug
+level when it succeeds), so the cause of a dead kernel is never lost.
 """
 
 from __future__ import annotations
@@ -68,18 +68,23 @@ def execute_notebook(notebook: str | os.PathLike, output: str | os.PathLike, par
                     execution_timeout=int(cell_timeout_s), start_timeout=int(start_timeout_s),
                     kernel_manager_class=_kernel_manager_class(kernel_stderr),
                 )
+                log.debug("%s: kernel stderr:\n%s", notebook, _contents(kernel_stderr))
                 return
-            except RuntimeError as err:
+            except Exception as err:
+                stderr = _contents(kernel_stderr)
                 if not is_kernel_start_failure(err):
+                    log.error("%s failed; kernel stderr:\n%s", notebook, stderr)  # e.g. a kernel killed mid-run
                     raise
-                kernel_stderr.seek(0)
-                stderr = kernel_stderr.read().strip() or "(empty)"
                 if attempt == attempts:
                     raise RuntimeError(f"{notebook}: the {kernel_name} kernel failed to start {attempts} times; "
                                        f"last error: {err}; kernel stderr:\n{stderr}") from err
                 log.warning("%s: kernel start %d of %d failed (%s); kernel stderr:\n%s\nstarting a fresh kernel",
                             notebook, attempt, attempts, err, stderr)
 
+
+def _contents(fh) -> str:
+    fh.seek(0)
+    return fh.read().strip() or "(empty)"
 
 def export_html(executed: str | os.PathLike, html: str | os.PathLike) -> Path:
     """Convert the executed notebook ``executed`` to a standalone HTML page at ``html`` (code and prompts hidden;
