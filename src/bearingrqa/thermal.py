@@ -116,10 +116,9 @@ class RingTemperatureMeans:
 def ring_temperature_difference(
     v_ir: np.ndarray, v_or: np.ndarray, thermistor: Thermistor
 ) -> float:
-    """ΔT = mean(T_ir − T_or) in °C over a recording, from the two divider voltages in V."""
-    means = RingTemperatureMeans(thermistor)
-    means.add(np.asarray(v_ir, dtype=float), np.asarray(v_or, dtype=float))
-    return means.delta_t_c
+    """ΔT = mean(T_ir − T_or) in °C over a recording held in memory, from the two divider voltages in V (the
+    whole-series reference for the streamed :class:`RingTemperatureMeans`)."""
+    return float(np.mean(thermistor.temperature_c(v_ir) - thermistor.temperature_c(v_or)))
 
 
 def study_delta_t() -> pd.DataFrame:
@@ -151,7 +150,7 @@ def operating_clearance(
     pitch_diameter_mm: float,
 ) -> dict[str, float | str]:
     """ΔT (°C), ΔRIC (µm) and operating clearance = mounted − ΔRIC (µm) of one recording, from its mean
-    ring temperature difference ``delta_t_c`` (:class:`RingTemperatureDifference`).
+    ring temperature difference ``delta_t_c`` (:class:`RingTemperatureMeans`).
 
     Without temperatures (``delta_t_c`` None) the operating clearance is the mounted one, and
     ``thermal_basis`` says so.
