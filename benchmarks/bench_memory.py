@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from bearingrqa.thermal import Thermistor
+from bearingrqa.experiment import Thermistor
 
 REPO = Path(__file__).resolve().parents[1]
 TARGETS = ["results/rqa/experiment.nc", "fig_temperatures", "fig_series", "table_4_1", "fig_experiment_recurrence"]

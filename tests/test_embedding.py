@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from bearingrqa.embedding import (
+from bearingrqa.rqa import (
     EmbeddingSettings,
     autocorrelation,
     delay_embed,

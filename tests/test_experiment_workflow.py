@@ -13,7 +13,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from bearingrqa.thermal import Thermistor
+from bearingrqa.experiment import Thermistor
 
 
 def _snakemake(args, cwd):

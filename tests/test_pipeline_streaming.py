@@ -7,19 +7,22 @@ import pandas as pd
 import pytest
 
 from bearingrqa.cube import read_cube
-from bearingrqa.embedding import EmbeddingSettings, estimate_embedding
-from bearingrqa.pipeline import (
+from bearingrqa.experiment import (
+    Preprocessing,
+    RecordingError,
+    Thermistor,
+    condition,
     prepare_recording,
+    read_recording,
     recording_head,
     recording_summary,
+    ring_temperature_difference,
     rqa_dataset,
     rqa_windows_file,
+    windows,
 )
-from bearingrqa.plots_experiment import TemperatureTrace
-from bearingrqa.recordings import RecordingError, read_recording
-from bearingrqa.rqa import OUTPUTS, RQASettings
-from bearingrqa.signal import Preprocessing, condition, windows
-from bearingrqa.thermal import Thermistor, ring_temperature_difference
+from bearingrqa.plots import TemperatureTrace
+from bearingrqa.rqa import OUTPUTS, EmbeddingSettings, RQASettings, estimate_embedding
 
 THERMAL = {"supply_voltage_V": 5.0, "divider_resistance_ohm": 10_000.0, "r0_ohm": 10_000.0, "t0_K": 298.15,
            "beta_K": 3455.0, "expansion_per_K": 12e-6}

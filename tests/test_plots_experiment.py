@@ -5,22 +5,31 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from bearingrqa.embedding import delay_embed
-from bearingrqa.plots_experiment import (
+from bearingrqa.experiment import Thermistor
+from bearingrqa.plots import (
     RingTemperatures,
     model_quantifier_figure,
+    nanmean_std,
     nearest,
     normalised_series_figure,
     one_window_table,
+    quantifier_label,
     quantifier_vs_ric,
     recurrence_figure,
     recurrence_of_window,
+    save_figure,
+    speed_colours,
     temperature_figure,
 )
-from bearingrqa.plotstyle import nanmean_std, quantifier_label, save_figure, speed_colours
-from bearingrqa.recurrence import distance_matrix, fixed_rate_threshold
-from bearingrqa.rqa import QUANTIFIERS, RQASettings, rqa_from_matrix, rqa_window
-from bearingrqa.thermal import Thermistor
+from bearingrqa.rqa import (
+    QUANTIFIERS,
+    RQASettings,
+    delay_embed,
+    distance_matrix,
+    fixed_rate_threshold,
+    rqa_from_matrix,
+    rqa_window,
+)
 
 
 def _labelled(fig):

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bearingrqa.recordings import RecordingError, read_manifest, read_recording
+from bearingrqa.experiment import RecordingError, read_manifest, read_recording
 
 FS = 1562.5
 
@@ -123,7 +123,7 @@ def test_manifest_problems(tmp_path):
 
 # ---- streamed reading: checks hold across chunk borders ---------------------------------------------------
 def test_chunks_reassemble_the_file_and_select_columns(tmp_path):
-    from bearingrqa.recordings import iter_recording
+    from bearingrqa.experiment import iter_recording
 
     path = write_recording(tmp_path / "r.csv", n=1000, v_ir=2.6, v_or=2.5)
     whole = pd.read_csv(path)
@@ -169,7 +169,7 @@ def test_voltage_out_of_range_in_a_later_chunk(tmp_path):
 
 def test_rate_from_chunks_tolerates_rounded_times(tmp_path):
     """Times printed to 1 µs at 20 kHz jitter each step by up to 2 %; the median step is still exact."""
-    from bearingrqa.recordings import scan_recording
+    from bearingrqa.experiment import scan_recording
 
     path = tmp_path / "r.csv"
     t = np.round(np.arange(50_003) / 20_000.0 + 600.0, 6)

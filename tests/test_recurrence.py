@@ -8,9 +8,9 @@ import matplotlib
 import numpy as np
 import pytest
 
-from bearingrqa.embedding import delay_embed
-from bearingrqa.recurrence import (
+from bearingrqa.rqa import (
     RecurrenceSettings,
+    delay_embed,
     distance_matrix,
     fixed_rate_threshold,
     n_pairs,
@@ -139,7 +139,7 @@ def test_settings_validation():
 
 
 def test_plot_helper(tmp_path):
-    from bearingrqa.plots_recurrence import plot_recurrence, plot_recurrence_panels
+    from bearingrqa.plots import plot_recurrence, plot_recurrence_panels
 
     emb = delay_embed(_series(300, 6), 3, 5)
     R = recurrence_matrix(emb, rate=0.05)

@@ -5,16 +5,18 @@ import copy
 import numpy as np
 import pytest
 
-from bearingrqa.recordings import read_recording
-from bearingrqa.rig import (
+from bearingrqa.experiment import (
+    Thermistor,
     draw_bearing,
     generate_recording,
     housing_transfer,
     plan,
+    read_recording,
     recording_filename,
+    ring_temperature_difference,
+    study_delta_t_at,
     write_recording_csv,
 )
-from bearingrqa.thermal import Thermistor, ring_temperature_difference, study_delta_t_at
 
 
 @pytest.fixture()
@@ -84,10 +86,8 @@ def test_housing_transfer_resonance():
 
 def test_rqa_of_rig_windows_is_finite_everywhere(small_config):
     """Every quantifier of every window of rig recordings across the plan's clearances and speeds is finite."""
-    from bearingrqa.embedding import EmbeddingSettings
-    from bearingrqa.pipeline import prepare_windows, rqa_dataset
-    from bearingrqa.rqa import QUANTIFIERS, RQASettings
-    from bearingrqa.signal import Preprocessing
+    from bearingrqa.experiment import Preprocessing, prepare_windows, rqa_dataset
+    from bearingrqa.rqa import QUANTIFIERS, EmbeddingSettings, RQASettings
 
     settings = Preprocessing.from_config(small_config)
     embedding = EmbeddingSettings.from_config(small_config)

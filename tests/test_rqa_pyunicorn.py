@@ -39,9 +39,7 @@ import pytest
 pyunicorn = pytest.importorskip("pyunicorn")
 from pyunicorn.timeseries import RecurrenceNetwork, RecurrencePlot  # noqa: E402
 
-from bearingrqa.embedding import delay_embed  # noqa: E402
-from bearingrqa.recurrence import recurrence_bits, unpack_rows  # noqa: E402
-from bearingrqa.rqa import RQASettings, rqa_window  # noqa: E402
+from bearingrqa.rqa import RQASettings, delay_embed, recurrence_bits, rqa_window, unpack_rows  # noqa: E402
 
 TAU, M, RATE = 6, 3, 0.05
 

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from bearingrqa.sensitivity import (
+from bearingrqa.analysis import (
     TABLE_QUANTIFIERS,
     SensitivitySettings,
     analyse,
@@ -265,8 +265,7 @@ def test_comparison_table_against_itself_and_a_partial_run():
 
 
 def test_figure_renders(tmp_path):
-    from bearingrqa.plots_sensitivity import figure_case, quantifier_fit_figure
-    from bearingrqa.plotstyle import save_figure
+    from bearingrqa.plots import figure_case, quantifier_fit_figure, save_figure
 
     result = analyse(make_cube(), SETTINGS)
     assert figure_case(result) == ("B01", 10.0)

@@ -3,7 +3,16 @@
 import numpy as np
 import pytest
 
-from bearingrqa.signal import Preprocessing, lowpass, n_windows, preprocess, resample, resample_ratio, windows, zscore
+from bearingrqa.experiment import (
+    Preprocessing,
+    lowpass,
+    n_windows,
+    preprocess,
+    resample,
+    resample_ratio,
+    windows,
+    zscore,
+)
 
 
 def test_resample_ratio_is_exact_for_rig_rates():

@@ -4,8 +4,17 @@ import numpy as np
 import pytest
 from scipy import signal as sps
 
-from bearingrqa.signal import Preprocessing, condition, resample_ratio, resampled_length, windows
-from bearingrqa.streaming import PolyphaseResampler, StreamConditioner, condition_windows, settle_samples
+from bearingrqa.experiment import (
+    PolyphaseResampler,
+    Preprocessing,
+    StreamConditioner,
+    condition,
+    condition_windows,
+    resample_ratio,
+    resampled_length,
+    settle_samples,
+    windows,
+)
 
 
 def random_blocks(x, rng, largest=5000):

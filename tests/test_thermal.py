@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from bearingrqa.thermal import (
+from bearingrqa.experiment import (
     Thermistor,
     clearance_reduction_tables,
     clearance_reduction_um,

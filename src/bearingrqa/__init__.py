@@ -1,8 +1,10 @@
 """bearing-rqa: radial internal clearance of a self-aligning ball bearing through recurrence analysis.
 
-Modules: ``bearing`` (geometry, characteristic frequencies), ``thermal`` (thermistor chain, thermal
-clearance reduction), ``model`` (2-DOF bearing model), ``signal`` (preprocessing), ``embedding``,
-``recurrence``, ``rqa``, ``sensitivity``, ``cube`` (NetCDF I/O) and ``rig`` (virtual test rig).
+One package per stage of the data's way, each with its public face in ``__init__``: ``model`` (2-DOF
+bearing model), ``experiment`` (recordings, virtual test rig, thermal chain, preprocessing, per-recording
+pipeline), ``rqa`` (embedding, recurrence plots, quantifiers), ``analysis`` (sensitivity) and ``plots``.
+Shared modules: ``bearing`` (geometry, characteristic frequencies), ``config``, ``cube`` (NetCDF I/O),
+``atomic``, ``logs``; ``tables`` and ``report`` build the study's tables and the rendered report.
 SI units inside; µm, Hz and mm only at the edges.
 """
 

@@ -10,7 +10,7 @@ import pandas as pd
 
 from bearingrqa.atomic import write_text
 from bearingrqa.bearing import BearingGeometry, characteristic_frequencies
-from bearingrqa.thermal import clearance_reduction_tables
+from bearingrqa.experiment import clearance_reduction_tables
 
 
 def table_6_7(bearing_cfg: dict[str, Any]) -> pd.DataFrame:

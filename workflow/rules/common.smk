@@ -16,8 +16,8 @@ def speed_label(speed_hz):
 # here, so a bad manifest stops the run before any job). Each recording has an id such as B01_ric08um_30Hz.
 import pandas as pd
 
-from bearingrqa.recordings import read_manifest
-from bearingrqa.rig import plan as rig_plan, recording_filename
+from bearingrqa.experiment import read_manifest
+from bearingrqa.experiment import plan as rig_plan, recording_filename
 
 RIG_DIR = "results/rig"
 USE_RIG = config["experiment"]["manifest"] is None

@@ -8,8 +8,8 @@
 #   experiment: the first bearing ("Bearing 1"), the speed nearest 10 Hz (600 rpm), clearances nearest
 #   8, 25 and 48 µm (Figs 7.33–7.38); Fig 7.16 and Table 4.1 use the same bearing, Table 4.1 the recording
 #   nearest 25 µm at that speed, window 0.
-from bearingrqa.model.sweep import ric_values_um
-from bearingrqa.plots_experiment import figure_cases, nearest
+from bearingrqa.model import ric_values_um
+from bearingrqa.plots import figure_cases, nearest
 from bearingrqa.rqa import QUANTIFIERS
 
 FIG = "results/figures"

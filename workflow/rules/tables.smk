@@ -1,6 +1,6 @@
 # Tables of the study that follow from its printed numbers: Table 6.7 and Tables 7.3-7.7.
 
-from bearingrqa.thermal import study_delta_t
+from bearingrqa.experiment import study_delta_t
 
 TABLE_SPEEDS = [speed_label(s) for s in sorted(study_delta_t()["speed_hz"].unique())]  # Tables 7.3-7.7
 

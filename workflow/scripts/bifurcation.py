@@ -3,8 +3,7 @@
 from bearingrqa.cube import read_cube, write_cube
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.model import bifurcation_dataset
-from bearingrqa.plots_model import bifurcation_figure
-from bearingrqa.plotstyle import save_figure
+from bearingrqa.plots import bifurcation_figure, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "bifurcation")
 

@@ -3,8 +3,7 @@ cases, with the recording's own τ and m (results/windows/{rec}.nc) and the fixe
 
 from bearingrqa.cube import read_window
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_experiment import recurrence_figure, recurrence_of_window
-from bearingrqa.plotstyle import save_figure
+from bearingrqa.plots import recurrence_figure, recurrence_of_window, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_experiment_recurrence")
 rec = snakemake.params.recurrence

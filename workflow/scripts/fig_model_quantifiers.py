@@ -3,8 +3,7 @@ speed, from results/rqa/model.nc."""
 
 from bearingrqa.cube import read_cube
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_experiment import model_quantifier_figure
-from bearingrqa.plotstyle import save_figure
+from bearingrqa.plots import model_quantifier_figure, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_model_quantifiers")
 cube = read_cube(snakemake.input[0])

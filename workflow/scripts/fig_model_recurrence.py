@@ -3,8 +3,7 @@ with the τ and m stored with the model windows and the fixed-rate threshold of 
 
 from bearingrqa.cube import read_cube
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_experiment import nearest, recurrence_figure, recurrence_of_window
-from bearingrqa.plotstyle import save_figure
+from bearingrqa.plots import nearest, recurrence_figure, recurrence_of_window, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_model_recurrence")
 ds = read_cube(snakemake.input[0])

@@ -2,8 +2,7 @@
 
 from bearingrqa.cube import read_cube
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_sensitivity import figure_case, quantifier_fit_figure
-from bearingrqa.plotstyle import save_figure
+from bearingrqa.plots import figure_case, quantifier_fit_figure, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_quantifier_fits")
 result = read_cube(snakemake.input.vertices)

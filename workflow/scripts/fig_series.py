@@ -3,11 +3,9 @@ RIC 8 / 25 / 48 µm, or the nearest the run has), the first 12000 samples with t
 
 import json
 
+from bearingrqa.experiment import Preprocessing, recording_head
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.pipeline import recording_head
-from bearingrqa.plots_experiment import normalised_series_figure
-from bearingrqa.plotstyle import save_figure
-from bearingrqa.signal import Preprocessing
+from bearingrqa.plots import normalised_series_figure, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_series")
 settings = Preprocessing.from_config({"preprocessing": snakemake.params.preprocessing,

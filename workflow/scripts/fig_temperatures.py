@@ -7,11 +7,9 @@ import json
 
 import pandas as pd
 
+from bearingrqa.experiment import RingTemperatureMeans, Thermistor, iter_recording
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_experiment import TemperatureTrace, nearest, temperature_figure
-from bearingrqa.plotstyle import save_figure
-from bearingrqa.recordings import iter_recording
-from bearingrqa.thermal import RingTemperatureMeans, Thermistor
+from bearingrqa.plots import TemperatureTrace, nearest, save_figure, temperature_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_temperatures")
 thermistor = Thermistor.from_config(snakemake.params.thermal)

@@ -1,8 +1,8 @@
 """Rule model_rqa: RQA of every window of one model sweep (SPEC §8–§9)."""
 
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
+from bearingrqa.experiment import model_rqa
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.pipeline import model_rqa
 from bearingrqa.rqa import RQASettings
 
 log = setup_rule_logging(snakemake.log[0], "model_rqa")

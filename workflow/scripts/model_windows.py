@@ -1,10 +1,9 @@
 """Rule model_windows: a model sweep's ÿ at 1562.5 Hz through the experiment's preprocessing (SPEC §6–§7)."""
 
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
-from bearingrqa.embedding import EmbeddingSettings
+from bearingrqa.experiment import Preprocessing, model_windows
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.pipeline import model_windows
-from bearingrqa.signal import Preprocessing
+from bearingrqa.rqa import EmbeddingSettings
 
 log = setup_rule_logging(snakemake.log[0], "model_windows")
 settings = Preprocessing.from_config(snakemake.config)

@@ -3,10 +3,8 @@
 import numba
 
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.model import ModelParams, simulate
-from bearingrqa.model.sweep import integration_kwargs
-from bearingrqa.plots_model import fft_figure, orbit_figure
-from bearingrqa.plotstyle import save_figure
+from bearingrqa.model import ModelParams, integration_kwargs, simulate
+from bearingrqa.plots import fft_figure, orbit_figure, save_figure
 
 log = setup_rule_logging(snakemake.log[0], "orbits")
 numba.set_num_threads(snakemake.threads)

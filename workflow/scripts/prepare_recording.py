@@ -4,10 +4,9 @@ writing each window as it completes, and embed (SPEC §7)."""
 import json
 
 from bearingrqa.cube import provenance_attrs
-from bearingrqa.embedding import EmbeddingSettings
+from bearingrqa.experiment import Preprocessing, prepare_recording
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.pipeline import prepare_recording
-from bearingrqa.signal import Preprocessing
+from bearingrqa.rqa import EmbeddingSettings
 
 log = setup_rule_logging(snakemake.log[0], "prepare")
 summary = json.load(open(snakemake.input.validated))

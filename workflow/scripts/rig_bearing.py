@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from bearingrqa.experiment import generate_recording, plan, write_recording_csv
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.rig import generate_recording, plan, write_recording_csv
 
 log = setup_rule_logging(snakemake.log[0], "rig")
 config = snakemake.config

@@ -2,8 +2,8 @@
 reading the windows a block at a time."""
 
 from bearingrqa.cube import provenance_attrs, write_cube
+from bearingrqa.experiment import rqa_windows_file
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.pipeline import rqa_windows_file
 from bearingrqa.rqa import RQASettings
 
 log = setup_rule_logging(snakemake.log[0], "rqa")

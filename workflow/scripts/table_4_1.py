@@ -7,7 +7,7 @@ import numpy as np
 
 from bearingrqa.cube import read_cube, read_window
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.plots_experiment import one_window_table
+from bearingrqa.plots import one_window_table
 from bearingrqa.rqa import QUANTIFIERS, RQASettings, rqa_window
 from bearingrqa.tables import write_table
 

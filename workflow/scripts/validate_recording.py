@@ -2,10 +2,8 @@
 its thermal state."""
 
 from bearingrqa.atomic import write_json
+from bearingrqa.experiment import TRUTH_PREFIX, Preprocessing, manifest_row, recording_summary
 from bearingrqa.logs import setup_rule_logging
-from bearingrqa.pipeline import recording_summary
-from bearingrqa.recordings import TRUTH_PREFIX, manifest_row
-from bearingrqa.signal import Preprocessing
 
 log = setup_rule_logging(snakemake.log[0], "validate")
 meta = dict(snakemake.params.meta)

@@ -20,8 +20,8 @@ from typing import Any
 import numba
 import numpy as np
 
-from bearingrqa import _rqa_kernels as K
-from bearingrqa.recurrence import NORMS, _check, n_pairs, pack_rows, theiler_mask
+from bearingrqa.rqa import _kernels as K
+from bearingrqa.rqa.recurrence import NORMS, _check, n_pairs, pack_rows, theiler_mask
 
 QUANTIFIERS = ("RR", "DET", "L", "L_max", "ENTR", "LAM", "TT", "V_max", "T1", "T2", "RPDE", "CLS", "TRANS")
 OUTPUTS = (*QUANTIFIERS, "epsilon")

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from bearingrqa.model.solver import SimulationResult
-from bearingrqa.plotstyle import apply_style, figure_title, plt
+from bearingrqa.model import SimulationResult
+from bearingrqa.plots.style import apply_style, figure_title, plt
 
 UM = 1e6  # µm per metre
 apply_style()  # the workflow-wide figure style

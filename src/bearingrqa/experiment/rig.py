@@ -19,9 +19,9 @@ import numpy as np
 import pandas as pd
 from scipy import signal as sps
 
+from bearingrqa.experiment.recordings import TRUTH_PREFIX
+from bearingrqa.experiment.thermal import Thermistor, clearance_reduction_um, study_delta_t_at
 from bearingrqa.model import ModelParams, simulate
-from bearingrqa.recordings import TRUTH_PREFIX
-from bearingrqa.thermal import Thermistor, clearance_reduction_um, study_delta_t_at
 
 DATA_SOURCE = "virtual-rig"
 

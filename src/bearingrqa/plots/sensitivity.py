@@ -1,16 +1,16 @@
 """Figures 7.39–7.43: one experiment quantifier's window means ± std over RIC for one bearing and speed, with
 the quadratic fits of the sensitivity analysis (SPEC §11–§12). As in the study, red is fit (b) (the middle
 clearances) and blue fit (a) (all clearances); the normal class is shaded. Two panels: x = mounted and
-x = operating clearance. Drawn in the workflow style of :mod:`bearingrqa.plotstyle`; save with
-:func:`bearingrqa.plotstyle.save_figure`."""
+x = operating clearance. Drawn in the workflow style of :mod:`bearingrqa.plots.style`; save with
+:func:`bearingrqa.plots.style.save_figure`."""
 
 from __future__ import annotations
 
 import numpy as np
 import xarray as xr
 
-from bearingrqa.plotstyle import MEASUREMENT_SHADE, QUANTIFIER_LABELS, figure_title, new_figure, quantifier_label
-from bearingrqa.sensitivity import BASES
+from bearingrqa.analysis import BASES
+from bearingrqa.plots.style import MEASUREMENT_SHADE, QUANTIFIER_LABELS, figure_title, new_figure, quantifier_label
 
 #: The study's figures: number → quantifier, all for Bearing 1 at 10 Hz (thesis §7.4.3).
 STUDY_FIGURES = {"7.39": "L", "7.40": "ENTR", "7.41": "LAM", "7.42": "TT", "7.43": "RPDE"}

@@ -12,12 +12,19 @@ import numpy as np
 import xarray as xr
 
 from bearingrqa.cube import RowWriter, iter_row_blocks
-from bearingrqa.embedding import EmbeddingResult, EmbeddingSettings, estimate_embedding
-from bearingrqa.recordings import CHUNK_ROWS, Chunk, RecordingError, iter_recording, scan_recording
-from bearingrqa.rqa import OUTPUTS, RQASettings, rqa_windows, settings_attrs
-from bearingrqa.signal import Preprocessing, n_windows, resampled_length
-from bearingrqa.streaming import StreamConditioner, condition_windows
-from bearingrqa.thermal import RingTemperatureMeans, Thermistor, operating_clearance
+from bearingrqa.experiment.recordings import CHUNK_ROWS, Chunk, RecordingError, iter_recording, scan_recording
+from bearingrqa.experiment.signal import Preprocessing, n_windows, resampled_length
+from bearingrqa.experiment.streaming import StreamConditioner, condition_windows
+from bearingrqa.experiment.thermal import RingTemperatureMeans, Thermistor, operating_clearance
+from bearingrqa.rqa import (
+    OUTPUTS,
+    EmbeddingResult,
+    EmbeddingSettings,
+    RQASettings,
+    estimate_embedding,
+    rqa_windows,
+    settings_attrs,
+)
 
 QUANTIFIER_UNITS = {
     "RR": "1", "DET": "1", "L": "samples", "L_max": "samples", "ENTR": "1", "LAM": "1", "TT": "samples",

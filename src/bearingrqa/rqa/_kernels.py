@@ -1,4 +1,4 @@
-"""Numba kernels behind :mod:`bearingrqa.recurrence` and :mod:`bearingrqa.rqa` (private).
+"""Numba kernels behind :mod:`bearingrqa.rqa.recurrence` and :mod:`bearingrqa.rqa.quantifiers` (private).
 
 Layout: the embedded trajectory is ``x[k, j]`` (coordinate k of state j), padded with +inf to a whole number
 of 64-column words, so that every distance to a padding column is +inf and never a recurrence. The

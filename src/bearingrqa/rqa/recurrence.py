@@ -12,7 +12,7 @@ Ordered pairs list every distance twice (d_ij = d_ji), so the k-th smallest of t
 R_ij = 1 if d_ij <= ε. Without ties the matrix then holds 2⌈k/2⌉ ∈ {k, k + 1} recurrences outside the
 Theiler band: RR within one pair of the target. Ties at ε are all included (RR can then exceed it).
 
-Embedded trajectories are (N, m) arrays, rows = states (``bearingrqa.embedding.delay_embed``).
+Embedded trajectories are (N, m) arrays, rows = states (``bearingrqa.rqa.embedding.delay_embed``).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from bearingrqa import _rqa_kernels as K
+from bearingrqa.rqa import _kernels as K
 
 NORMS = {"max": K.NORM_MAX, "euclidean": K.NORM_EUCLIDEAN}
 

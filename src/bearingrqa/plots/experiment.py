@@ -5,8 +5,8 @@
 * Figs 7.21–7.32 — model quantifiers (window mean) against RIC, one line per speed;
 * Figs 7.33–7.35 — normalised acceleration series of one recording with its analysis windows.
 
-Every function returns a Matplotlib figure drawn in the style of :mod:`bearingrqa.plotstyle`; saving is
-:func:`bearingrqa.plotstyle.save_figure`. Axes carry units.
+Every function returns a Matplotlib figure drawn in the style of :mod:`bearingrqa.plots.style`; saving is
+:func:`bearingrqa.plots.style.save_figure`. Axes carry units.
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from bearingrqa.embedding import delay_embed
-from bearingrqa.plots_recurrence import plot_recurrence
-from bearingrqa.plotstyle import (
+from bearingrqa.experiment import Thermistor
+from bearingrqa.plots.recurrence import plot_recurrence
+from bearingrqa.plots.style import (
     MEASUREMENT_SHADE,
     RING_COLOURS,
     figure_title,
@@ -30,8 +30,7 @@ from bearingrqa.plotstyle import (
     quantifier_label,
     speed_colours,
 )
-from bearingrqa.recurrence import recurrence_bits, unpack_rows
-from bearingrqa.thermal import Thermistor
+from bearingrqa.rqa import delay_embed, recurrence_bits, unpack_rows
 
 
 # ---- Fig 7.16: ring temperatures ------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""Streamed preprocessing [SPEC §6]: the chain of :func:`bearingrqa.signal.condition` (resample → z-score →
+"""Streamed preprocessing [SPEC §6]: the chain of :func:`bearingrqa.experiment.signal.condition` (resample → z-score →
 zero-phase low-pass → windows) over a recording fed in blocks, with memory bounded by the block and the
 window, whatever the recording's length.
 
@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bearingrqa.signal import Preprocessing, lowpass_sos, resample_ratio, resampled_length
+from bearingrqa.experiment.signal import Preprocessing, lowpass_sos, resample_ratio, resampled_length
 
 SETTLE_TOLERANCE = 1e-18  # decay of the filter's slowest pole over the segment margin
 

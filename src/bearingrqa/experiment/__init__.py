@@ -1,0 +1,33 @@
+"""The experiment's data way (SPEC §4–§6): recordings in the CSV schema, the virtual test rig that
+generates them, the thermal clearance chain, the preprocessing (whole-series and streamed) and the
+per-recording pipeline from a CSV to windows and RQA files.
+
+Modules: ``recordings`` (schema, manifest, chunked reading), ``rig`` (virtual test rig, generated data),
+``thermal`` (thermistor divider, operating clearance), ``signal`` (preprocessing chain), ``streaming``
+(the same chain block by block), ``pipeline`` (recording → windows → RQA files).
+"""
+
+from bearingrqa._faces import lazy_exports
+
+__all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
+    "recordings": (
+        "RecordingError", "TRUTH_PREFIX", "iter_recording", "manifest_row", "read_manifest", "read_recording",
+        "scan_recording",
+    ),
+    "rig": (
+        "draw_bearing", "generate_recording", "housing_transfer", "plan", "recording_filename", "write_recording_csv",
+    ),
+    "thermal": (
+        "RingTemperatureMeans", "Thermistor", "clearance_reduction_tables", "clearance_reduction_um",
+        "operating_clearance", "ring_temperature_difference", "study_delta_t", "study_delta_t_at",
+    ),
+    "signal": (
+        "Preprocessing", "condition", "lowpass", "lowpass_sos", "n_windows", "preprocess", "resample",
+        "resample_ratio", "resampled_length", "windows", "zscore",
+    ),
+    "streaming": ("PolyphaseResampler", "StreamConditioner", "condition_windows", "settle_samples",),
+    "pipeline": (
+        "model_rqa", "model_windows", "prepare_recording", "prepare_windows", "recording_head", "recording_summary",
+        "rqa_dataset", "rqa_windows_file",
+    ),
+})

@@ -1,0 +1,22 @@
+"""Figures of the study (SPEC §12), one module per family, one style for all.
+
+Modules: ``style`` (style, titles, saving), ``model`` (Figs 7.2–7.14), ``recurrence`` (recurrence-plot
+panels), ``experiment`` (Figs 7.16–7.38, Table 4.1), ``sensitivity`` (Figs 7.39–7.43).
+"""
+
+from bearingrqa._faces import lazy_exports
+
+__all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
+    "style": (
+        "MEASUREMENT_SHADE", "QUANTIFIER_LABELS", "apply_style", "figure_title", "nanmean_std", "new_figure",
+        "quantifier_label", "save_figure", "speed_colours",
+    ),
+    "model": ("bifurcation_figure", "fft_figure", "orbit_figure",),
+    "recurrence": ("plot_recurrence", "plot_recurrence_panels",),
+    "experiment": (
+        "RingTemperatures", "TemperatureTrace", "figure_cases", "model_quantifier_figure", "nearest",
+        "normalised_series_figure", "one_window_table", "quantifier_vs_ric", "recurrence_figure",
+        "recurrence_of_window", "temperature_figure",
+    ),
+    "sensitivity": ("STUDY_FIGURES", "figure_case", "quantifier_fit_figure",),
+})
