@@ -5,7 +5,8 @@
 Builds a scratch copy of the workflow whose manifest lists synthetic recordings (sines, noise and
 thermistor voltages in every column of the schema; not the virtual rig, which is far slower), one per
 duration, all of one bearing, and runs every rule that reads a recording or a whole windows file with
-``snakemake -j1``: validate_recording, prepare_recording, rqa_recording, experiment_cube, fig_temperatures,
+``snakemake -j1``, one recording per batch (``experiment.batch: recording``, so each job's peak belongs to one
+recording): validate_batch, prepare_batch, rqa_batch, experiment_cube, fig_temperatures,
 fig_series, table_4_1 and fig_experiment_recurrence. Each job logs its own peak resident memory
 (``ru_maxrss`` of the job's Python process, written by ``bearingrqa.logs`` when the job ends); the table
 lists it per job with the job's wall time and the recording's CSV size. Memory must not grow with the
@@ -70,7 +71,8 @@ def scratch_workflow(root: Path, fs_hz: float, minutes: list[float]) -> dict[str
         print(f"wrote {name}: {sizes[name]:.0f} MB in {time.perf_counter() - t0:.0f} s", flush=True)
         rows.append({"bearing": "L1", "ric_um": 8.0 + 20.0 * k, "speed_hz": 10.0, "path": name, "fs_hz": fs_hz})
     pd.DataFrame(rows).to_csv(data / "manifest.csv", index=False)
-    (root / "config" / "long.yaml").write_text(yaml.safe_dump({"experiment": {"manifest": "data/manifest.csv"}}))
+    (root / "config" / "long.yaml").write_text(yaml.safe_dump(
+        {"experiment": {"manifest": "data/manifest.csv", "batch": "recording"}}))
     return sizes
 
 

@@ -65,6 +65,9 @@ experiment:
   manifest: null                     # path to a manifest CSV of real recordings; null => virtual rig
   analysis_rate_hz: 1562.5           # recordings at other rates are resampled (polyphase) to this
   default_fs_hz: 1562.5              # rate assumed when the manifest has no fs_hz column
+  batch: bearing                     # recordings per validate/prepare/RQA job: bearing (all of one bearing's
+                                     # recordings in one job: few process start-ups, for a laptop) | recording
+                                     # (one job each, packed into SLURM group jobs: config/full.yaml). Same numbers.
 
 # §4 Virtual test rig (generated data, never measured)
 rig:

@@ -4,6 +4,8 @@
 # sweep of config/config.yaml (RIC 0.5...50 µm in 0.5 µm steps x 10...50 Hz, 100 revolutions).
 # Sized for a cluster (docs/cluster.md: ≈ 4.5 core-hours projected from measurements); run with
 #   snakemake --workflow-profile profiles/slurm --configfile config/full.yaml
+experiment:
+  batch: recording                   # one recording per job; the SLURM profile packs 25 into a group job
 rig:
   bearings: 10
   ric_um: [8.0, 16.0, 25.0, 32.0, 40.0, 48.0]

@@ -77,3 +77,25 @@ def test_snakemake_stops_before_any_job(repo, tmp_path):
     out = proc.stdout + proc.stderr
     assert "recurrence.rate" in out and "0 < value ≤ 1" in out
     assert "Job stats" not in out
+
+
+def test_text_from_nested_config_overrides_is_typed_as_the_schema_wants(config):
+    """Nested `--config` values arrive as text (YAML BaseLoader); they become what --configfile would give."""
+    typed = copy.deepcopy(config)
+    typed["recurrence"]["rate"], typed["rqa"]["l_min"], typed["preprocessing"]["zscore"] = 0.06, 3, False
+    typed["rig"]["ric_um"] = [8.0, 16, 25.5]
+    text = copy.deepcopy(config)
+    text["recurrence"]["rate"], text["rqa"]["l_min"], text["preprocessing"]["zscore"] = "0.06", "3", "false"
+    text["rig"]["ric_um"] = ["8.0", "16", "25.5"]
+    validate_config(text)
+    validate_config(typed)
+    assert text == typed
+    assert text["experiment"]["manifest"] is None and text["recurrence"]["norm"] == "max"  # strings stay strings
+
+
+@pytest.mark.parametrize(("section", "key", "value"), [("recurrence", "rate", "fast"), ("rqa", "l_min", "2.5"),
+                                                        ("preprocessing", "zscore", "maybe")])
+def test_text_that_is_not_of_the_wanted_type_is_refused_with_its_key(config, section, key, value):
+    config[section][key] = value
+    with pytest.raises(ConfigError, match=f"'{section}.{key}' = '{value}' has the wrong type"):
+        validate_config(config)

@@ -93,3 +93,13 @@ def test_settings_from_config():
     assert (mod.mode, mod.tau, mod.m) == ("fixed", 5, 5)
     with pytest.raises(ValueError):
         EmbeddingSettings(mode="guess")
+
+
+def test_fixed_mode_without_curves_gives_the_same_pair_and_skips_the_work():
+    s = np.sin(np.arange(4000) * 0.05) + 0.01 * np.random.default_rng(1).normal(size=4000)
+    st = EmbeddingSettings(mode="fixed", tau=5, m=5)
+    full, bare = estimate_embedding(s, st), estimate_embedding(s, st, curves=False)
+    assert (full.tau, full.m, full.method) == (bare.tau, bare.m, bare.method) == (5, 5, "fixed")
+    assert full.fnn_curve.size == st.max_dim and bare.fnn_curve.size == bare.mi_curve.size == 0
+    auto = EmbeddingSettings(mode="auto")
+    assert estimate_embedding(s, auto, curves=False).fnn_curve.size == auto.max_dim  # auto needs its curves

@@ -90,7 +90,7 @@ def test_changing_recurrence_rate_reruns_only_rqa(measured):
         {"experiment": {"manifest": "data/manifest.csv"}, "recurrence": {"rate": 0.08}}))
     proc = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/rate.yaml"], measured)
     assert proc.returncode == 0, proc.stderr
-    assert _jobs(proc.stdout) == {"rqa_recording": 2, "experiment_cube": 1}
+    assert _jobs(proc.stdout) == {"rqa_batch": 1, "experiment_cube": 1}  # one batch: bearing X1
 
 
 def test_adding_one_recording_runs_only_its_jobs(measured):
@@ -102,8 +102,8 @@ def test_adding_one_recording_runs_only_its_jobs(measured):
     proc = _snakemake(["results/rqa/experiment.nc", "results/data/validation.csv", "-n", "-j2",
                        "--configfile", "config/measured.yaml"], measured)
     assert proc.returncode == 0, proc.stderr
-    assert _jobs(proc.stdout) == {"validate_recording": 1, "prepare_recording": 1, "rqa_recording": 1,
-                                  "experiment_cube": 1, "validate": 1}
+    assert _jobs(proc.stdout) == {"validate_batch": 1, "prepare_batch": 1, "rqa_batch": 1,
+                                  "experiment_cube": 1, "validate": 1}  # X1's batch and the gathers
 
 
 def test_bad_recording_stops_before_analysis_and_leaves_nothing(measured, tmp_path):
@@ -117,7 +117,49 @@ def test_bad_recording_stops_before_analysis_and_leaves_nothing(measured, tmp_pa
     (root / "data" / "a.csv").write_text("\n".join(lines) + "\n")
     proc = _snakemake(["results/rqa/experiment.nc", "-j1", "--configfile", "config/measured.yaml"], root)
     assert proc.returncode != 0
-    log = (root / "logs" / "validate" / "X1_ric16um_30Hz.log").read_text()
+    log = (root / "logs" / "validate" / "X1.log").read_text()
     assert "a.csv, column 'acc_vertical', line 101: non-numeric value 'oops'" in log
-    assert not (root / "results" / "data" / "validated" / "X1_ric16um_30Hz.json").exists()
+    assert not (root / "results" / "data" / "validated" / "X1.json").exists()
     assert not (root / "results" / "windows").exists() and not (root / "results" / "rqa").exists()
+
+
+def test_nested_config_override_equals_the_configfile(measured):
+    """`--config recurrence='{"rate": 0.08}'` (text inside, YAML BaseLoader) gives the DAG of the same value
+    through --configfile; the default rate as text reruns nothing; a non-number is refused with its key."""
+    as_file = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/rate.yaml"], measured)
+    as_text = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/measured.yaml",
+                          "--config", 'recurrence={"rate": 0.08}'], measured)
+    assert as_file.returncode == 0 and as_text.returncode == 0, as_text.stderr
+    assert _jobs(as_text.stdout) == _jobs(as_file.stdout) == {"rqa_batch": 1, "experiment_cube": 1}
+    same = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/measured.yaml",
+                       "--config", 'recurrence={"rate": 0.05, "theiler": 1}', 'rqa={"l_min": 2}'], measured)
+    assert same.returncode == 0 and "Nothing to be done" in same.stdout + same.stderr, same.stdout
+    bad = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/measured.yaml",
+                      "--config", 'recurrence={"rate": "fast"}'], measured)
+    assert bad.returncode != 0
+    assert "config key 'recurrence.rate' = 'fast' has the wrong type" in bad.stderr
+
+
+@pytest.mark.parametrize("problem, message", [
+    ("duplicate", "duplicate"),
+    ("missing_file", "listed file nowhere.csv does not exist"),
+    ("speed", "speed_hz"),
+])
+def test_bad_manifest_is_reported_without_a_traceback(measured, tmp_path, problem, message):
+    manifest = pd.read_csv(measured / "data" / "manifest.csv").iloc[:2].copy()
+    if problem == "duplicate":
+        manifest.loc[1] = manifest.loc[0]
+    elif problem == "missing_file":
+        manifest.loc[1, "path"] = "nowhere.csv"
+    else:
+        manifest["speed_hz"] = manifest["speed_hz"].astype(str)
+        manifest.loc[1, "speed_hz"] = "thirty"
+    bad = measured / "data" / f"bad_{problem}.csv"
+    manifest.to_csv(bad, index=False)
+    (measured / "config" / f"bad_{problem}.yaml").write_text(yaml.safe_dump(
+        {"experiment": {"manifest": f"data/bad_{problem}.csv"}}))
+    proc = _snakemake(["results/rqa/experiment.nc", "-n", "-j1", "--configfile", f"config/bad_{problem}.yaml"],
+                      measured)
+    assert proc.returncode != 0
+    assert message in proc.stderr and f"bad_{problem}.csv" in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr and "recordings.py" not in proc.stderr, proc.stderr

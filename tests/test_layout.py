@@ -124,3 +124,10 @@ def test_nothing_outside_a_package_reaches_inside():
             if f"from bearingrqa.{stage}." in text:
                 reach.append(f"{path.relative_to(root)} reaches inside bearingrqa.{stage}")
     assert reach == []
+
+
+@pytest.mark.parametrize("stage", STAGES)
+def test_no_exported_name_is_shadowed_by_a_submodule(stage):
+    """Importing a submodule sets it as an attribute of its package: an export of the same name would be lost."""
+    face = importlib.import_module(f"bearingrqa.{stage}")
+    assert set(face.__all__).isdisjoint(face._EXPORTS.values())

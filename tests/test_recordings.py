@@ -186,3 +186,30 @@ def test_padded_cells_are_read(tmp_path):
     path.write_text("time_s , acc_vertical\n" + rows + "\n")
     rec = read_recording(path, FS, min_samples=3000)
     assert len(rec.acc_vertical) == 3200 and rec.acc_vertical[1] == pytest.approx(np.sin(1), abs=1e-6)
+
+
+@pytest.mark.parametrize("sep, name", [(";", "semicolon"), ("\t", "tab")])
+def test_lab_export_with_another_delimiter_names_the_delimiter(tmp_path, sep, name):
+    """A lab export (';' with decimal commas, or tabs) is refused with the header as read and the delimiter
+    that would have matched, not only "missing required column(s)"."""
+    path = tmp_path / "lab.csv"
+    t = np.arange(3200) / FS
+    pd.DataFrame({"time_s": t, "acc_vertical": np.sin(t)}).to_csv(path, index=False, sep=sep, decimal=",")
+    with pytest.raises(RecordingError) as err:
+        read_recording(path, FS)
+    text = str(err.value)
+    assert "lab.csv" in text and f"header as read: {'time_s' + sep + 'acc_vertical'!r}" in text
+    assert f"matches with the {name} delimiter {sep!r}" in text and "decimal=','" in text
+    manifest = tmp_path / "manifest.csv"
+    manifest.write_text(sep.join(["bearing", "ric_um", "speed_hz", "path"]) + "\n" + sep.join(["B1", "8", "30",
+                                                                                                 "lab.csv"]) + "\n")
+    with pytest.raises(RecordingError, match=f"manifest.csv.*the {name} delimiter"):
+        read_manifest(manifest)
+
+
+def test_a_comma_file_missing_a_column_gets_no_delimiter_hint(tmp_path):
+    path = tmp_path / "r.csv"
+    pd.DataFrame({"time_s": [0.0, 1 / FS], "acc": [0.0, 1.0]}).to_csv(path, index=False)
+    with pytest.raises(RecordingError) as err:
+        read_recording(path, FS)
+    assert "header as read: 'time_s,acc'" in str(err.value) and "delimiter" not in str(err.value)

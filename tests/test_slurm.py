@@ -41,7 +41,7 @@ def test_every_rule_that_runs_code_declares_threads_mem_and_runtime():
 
 def test_per_recording_jobs_form_the_recording_group():
     groups = {name: re.search(r'\n    group: "(\w+)"', block) for _, name, block in _rule_blocks()}
-    for name in ("validate_recording", "prepare_recording", "rqa_recording"):
+    for name in ("validate_batch", "prepare_batch", "rqa_batch"):
         assert groups[name] and groups[name].group(1) == "recording", name
 
 

@@ -10,6 +10,7 @@ from bearingrqa.experiment import (
     StreamConditioner,
     condition,
     condition_windows,
+    resample,
     resample_ratio,
     resampled_length,
     settle_samples,
@@ -34,14 +35,16 @@ def test_settle_margin_bounds_the_filter_tail():
 @pytest.mark.parametrize("fs_in, fs_out", [(20_000.0, 1562.5), (3000.0, 2000.0), (1000.0, 1562.5),
                                            (1562.5, 1562.5)])
 @pytest.mark.parametrize("n", [1, 2, 63, 4097, 38_411])
-def test_resampler_equals_resample_poly(fs_in, fs_out, n):
+@pytest.mark.parametrize("hold_level", [False, True])
+def test_resampler_equals_resample_poly(fs_in, fs_out, n, hold_level):
     rng = np.random.default_rng(n)
     x = rng.normal(size=n) + 3.0  # an offset: resample_poly pads with zeros, so the ends must match too
-    resampler = PolyphaseResampler(fs_in, fs_out)
+    resampler = PolyphaseResampler(fs_in, fs_out, hold_level=hold_level)
     out = [resampler.feed(block) for block in random_blocks(x, rng)] + [resampler.finish()]
     got = np.concatenate(out)
     up, down = resample_ratio(fs_in, fs_out)
-    reference = sps.resample_poly(x, up, down) if up != down else x
+    level = x[0] if hold_level else 0.0  # held: resample_poly relative to the first sample
+    reference = sps.resample_poly(x - level, up, down) + level if up != down else x
     assert got.shape == reference.shape == (resampled_length(n, fs_in, fs_out),)
     np.testing.assert_allclose(got, reference, rtol=0, atol=1e-12)
 
@@ -73,7 +76,7 @@ def test_streamed_windows_equal_whole_series(settings, fs):
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-11)
     normalised, conditioned = conditioner.head()
     np.testing.assert_allclose(conditioned, reference[:12_000], rtol=0, atol=1e-11)
-    resampled = sps.resample_poly(x, *resample_ratio(fs, 1562.5)) if fs != 1562.5 else x
+    resampled = resample(x, fs, 1562.5)
     z = (resampled - resampled.mean()) / resampled.std() if settings.zscore else resampled
     np.testing.assert_allclose(normalised, z[:12_000], rtol=0, atol=1e-11)
 
@@ -109,3 +112,25 @@ def test_short_or_constant_series_raise():
     conditioner.feed(np.arange(4000.0))
     with pytest.raises(RuntimeError, match="finish first"):
         conditioner.normalise(np.zeros(3))
+
+
+@pytest.mark.parametrize("offset", [9.81, -250.0, 1e4])
+def test_a_dc_offset_leaves_no_resampling_transient(offset):
+    """A 20 kHz sine plus a large offset, resampled and conditioned (streamed, random blocks), equals the same
+    sine without the offset in every window, edges included, to round-off (issue 17)."""
+    rng = np.random.default_rng(17)
+    fs = 20_000.0
+    t = np.arange(int(4.1 * fs)) / fs
+    sine = np.sin(2 * np.pi * 37.0 * t + 0.3)
+    settings = Preprocessing()
+    clean, _ = condition_windows(random_blocks(sine, rng, largest=60_000), fs, settings)
+    shifted, _ = condition_windows(random_blocks(sine + offset, rng, largest=60_000), fs, settings)
+    assert clean.shape == shifted.shape == (2, 3000)
+    np.testing.assert_allclose(shifted, clean, rtol=0, atol=1e-9 * max(1.0, abs(offset)))
+    # whole series: the offset passes unchanged, the edges hold only the sine's own (small) edge error
+    held = resample(sine + offset, fs, 1562.5)
+    np.testing.assert_allclose(held - offset, resample(sine, fs, 1562.5), rtol=0, atol=1e-9 * abs(offset))
+    ideal = np.sin(2 * np.pi * 37.0 * np.arange(len(held)) / 1562.5 + 0.3) + offset
+    assert np.abs(held[:20] - ideal[:20]).max() < 0.02
+    zero_padded = resample(sine + offset, fs, 1562.5, hold_level=False)  # scipy's default: a step, ringing
+    assert np.abs(zero_padded[:20] - ideal[:20]).max() > 0.05 * abs(offset)

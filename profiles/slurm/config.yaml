@@ -15,11 +15,11 @@ retries: 1                     # resubmit a failed job once (node failures, pre-
 default-resources:
   - mem_mb=1000
   - runtime=30
-# Per-recording jobs (validate_recording -> prepare_recording -> rqa_recording, group "recording") are
-# submitted as group jobs: 25 recordings per SLURM job, so the 300 recordings of config/full.yaml make 12
-# SLURM jobs instead of 900. `cores` caps the width of one group job: at most 4 of its jobs run side by
-# side, so a group job asks for 4 CPUs and 4 x the largest job's memory; its runtime is the sum of its
-# layers' longest jobs.
+# Per-recording jobs (validate_batch -> prepare_batch -> rqa_batch, group "recording"; config/full.yaml sets
+# experiment.batch: recording, one recording per batch) are submitted as group jobs: 25 recordings per SLURM
+# job, so the 300 recordings of config/full.yaml make 12 SLURM jobs instead of 900. `cores` caps the width of
+# one group job: at most 4 of its jobs run side by side, so a group job asks for 4 CPUs and 4 x the largest
+# job's memory; its runtime is the sum of its layers' longest jobs.
 group-components:
   - recording=25
 cores: 4

@@ -105,9 +105,59 @@ def _cross_checks(config: dict[str, Any]) -> list[str]:
     return problems
 
 
+_TEXT_TYPES = {"integer": (int,), "number": (int, float), "boolean": (bool,), "null": (type(None),)}
+
+
+def _from_text(text: str, types: list[str]) -> Any:
+    """``text`` as the YAML scalar it spells (as ``--configfile`` would read it) if that is of one of the schema
+    ``types``, else ``text`` unchanged."""
+    try:
+        value = yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+    for name in types:
+        wanted = _TEXT_TYPES.get(name)
+        if wanted and isinstance(value, wanted) and (name == "boolean" or not isinstance(value, bool)):
+            return value
+    return text
+
+
+def coerce_text_scalars(config: Any, schema: dict[str, Any]) -> Any:
+    """Convert, in place, text where the schema wants a number, an integer, a boolean or null.
+
+    Snakemake parses nested ``--config key='{"rate": 0.06}'`` values with YAML's BaseLoader, so every scalar
+    inside arrives as text; ``--configfile`` gives the same value typed. Text that does not spell a value of
+    the wanted type (``rate: fast``) is left as it is, for validation to refuse with the key's name."""
+    if isinstance(config, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        for key, value in config.items():
+            sub = props.get(key, extra if isinstance(extra, dict) else None)
+            if sub is not None:
+                config[key] = coerce_text_scalars(value, sub)
+        return config
+    if isinstance(config, list):
+        items = schema.get("items")
+        if isinstance(items, dict):
+            config[:] = [coerce_text_scalars(v, items) for v in config]
+        elif isinstance(items, list):  # tuple-like arrays
+            config[:] = [coerce_text_scalars(v, s) for v, s in zip(config, items, strict=False)] + config[len(items):]
+        return config
+    if isinstance(config, str):
+        types = schema.get("type", [])
+        types = [types] if isinstance(types, str) else list(types)
+        if "string" not in types and any(t in _TEXT_TYPES for t in types):
+            return _from_text(config, types)
+    return config
+
+
 def validate_config(config: dict[str, Any], schema_file: str | Path | None = None) -> None:
-    """Raise ConfigError listing every problem of ``config`` (schema first, then cross-key checks)."""
+    """Raise ConfigError listing every problem of ``config`` (schema first, then cross-key checks).
+
+    Text that the schema wants as a number, integer, boolean or null (nested ``--config`` values) is converted
+    in place first (:func:`coerce_text_scalars`)."""
     schema = json.loads(Path(schema_file or schema_path()).read_text())
+    coerce_text_scalars(config, schema)
     validator = jsonschema.Draft202012Validator(schema)
     errors = sorted(validator.iter_errors(config), key=lambda e: list(map(str, e.absolute_path)))
     problems = [_describe(e) for e in errors]

@@ -15,10 +15,18 @@ import xarray as xr
 
 from bearingrqa import __version__
 
+# Config keys that only say how the work is packed into jobs: they never change a number, so the hash skips them
+# (the same science gives the same hash on a laptop and on a cluster).
+EXECUTION_KEYS = (("experiment", "batch"),)
+
 
 def config_hash(config: dict[str, Any]) -> str:
-    """SHA-256 (first 16 hex digits) of the config, serialised with sorted keys."""
-    text = json.dumps(config, sort_keys=True, default=str)
+    """SHA-256 (first 16 hex digits) of the config, serialised with sorted keys, without ``EXECUTION_KEYS``."""
+    science = dict(config)
+    for section, key in EXECUTION_KEYS:
+        if isinstance(science.get(section), dict) and key in science[section]:
+            science[section] = {k: v for k, v in science[section].items() if k != key}
+    text = json.dumps(science, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

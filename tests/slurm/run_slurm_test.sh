@@ -151,7 +151,10 @@ for copy in slurm local; do
 done
 export PATH="$VENV/bin:$PATH"
 
-log "SLURM run: $TARGET (config/test.yaml)"
+# the cluster's granularity: one recording per batch job, packed into group jobs by the profile; the local run
+# keeps the default (a bearing's recordings per job), so the comparison also shows batching changes no number
+printf 'experiment:\n  batch: recording\n' > "$WORK/slurm/config/per_recording.yaml"
+log "SLURM run: $TARGET (config/test.yaml, one recording per batch)"
 # --cores: the width of a group job may not exceed this node's CPUs (the profile's 4 is for real nodes).
 # timeout: a hung run must not hang CI; the trap still stops the daemons.
 ( cd "$WORK/slurm" && PYTHONPATH="$WORK/slurm/src" timeout --kill-after=20 "${SLURM_TEST_TIMEOUT_S:-480}" \
@@ -159,7 +162,7 @@ log "SLURM run: $TARGET (config/test.yaml)"
     --workflow-profile profiles/slurm --executor slurm \
     --slurm-status-command squeue --slurm-no-account --slurm-init-seconds-before-status-checks 2 \
     --slurm-logdir "$WORK/slurm/logs/slurm" --slurm-keep-successful-logs \
-    --jobs 8 --latency-wait 10 --configfile config/test.yaml ) > "$WORK/slurm.log" 2>&1 \
+    --jobs 8 --latency-wait 10 --configfile config/test.yaml config/per_recording.yaml ) > "$WORK/slurm.log" 2>&1 \
     || { tail -n 60 "$WORK/slurm.log"; echo "SLURM run failed" >&2; exit 1; }
 grep -E "sbatch call|Job [0-9]+ has been submitted" "$WORK/slurm.log" | tail -n 3 || true
 SUBMITTED=$(grep -c "has been submitted with SLURM jobid" "$WORK/slurm.log" || true)

@@ -1,15 +1,17 @@
-# Experiment branch (SPEC §4–§10): validate every recording, then per recording: windows + embedding,
-# RQA per window; gathered into results/rqa/experiment.nc. Per-recording jobs depend only on their own
-# recording and settings, so adding a recording runs that recording's jobs and the gathers only.
+# Experiment branch (SPEC §4–§10): validate every recording, then per recording: windows + embedding, RQA per
+# window; gathered into results/rqa/experiment.nc. The per-recording work runs in batches (common.smk,
+# `experiment.batch`): one job per bearing and step on a laptop, one per recording on a cluster (packed into
+# SLURM group jobs, group "recording"). A batch's jobs depend only on its own recordings and settings, so
+# adding a recording reruns that recording's batch and the gathers only.
 
 
-rule validate_recording:
+rule validate_batch:
     input:
-        unpack(validation_inputs),
+        unpack(batch_recordings),
     output:
-        "results/data/validated/{rec}.json",
+        VALIDATED,
     params:
-        meta=recording_meta,
+        meta=batch_meta,
         window=config["preprocessing"]["window_samples"],
         window_step=config["preprocessing"]["window_step_samples"],
         analysis_rate_hz=config["experiment"]["analysis_rate_hz"],
@@ -22,18 +24,18 @@ rule validate_recording:
         runtime=lambda wc, input: 2 + int(input.size_mb / 100),
     group: "recording"
     benchmark:
-        "results/benchmarks/validate_recording/{rec}.tsv"
+        "results/benchmarks/validate_batch/{batch}.tsv"
     log:
-        "logs/validate/{rec}.log",
+        "logs/validate/{batch}.log",
     conda:
         ENV
     script:
-        "../scripts/validate_recording.py"
+        "../scripts/validate_batch.py"
 
 
 rule validate:
     input:
-        expand("results/data/validated/{rec}.json", rec=RECORDINGS.index),
+        batch_files(VALIDATED),
     output:
         "results/data/validation.csv",
     threads: 1
@@ -50,13 +52,14 @@ rule validate:
         "../scripts/validation_report.py"
 
 
-rule prepare_recording:
+rule prepare_batch:
     input:
-        recording=recording_path,
-        validated="results/data/validated/{rec}.json",
+        recordings=lambda w: batch_recordings(w)["recordings"],
+        validated=VALIDATED,
     output:
-        "results/windows/{rec}.nc",
+        directory(WINDOWS_DIR),
     params:
+        recordings=lambda w: BATCHES[w.batch],
         preprocessing=config["preprocessing"],
         embedding=config["embedding"],
         analysis_rate_hz=config["experiment"]["analysis_rate_hz"],
@@ -66,21 +69,22 @@ rule prepare_recording:
         runtime=lambda wc, input: 2 + int(input.size_mb / 100),
     group: "recording"
     benchmark:
-        "results/benchmarks/prepare_recording/{rec}.tsv"
+        "results/benchmarks/prepare_batch/{batch}.tsv"
     log:
-        "logs/prepare/{rec}.log",
+        "logs/prepare/{batch}.log",
     conda:
         ENV
     script:
-        "../scripts/prepare_recording.py"
+        "../scripts/prepare_batch.py"
 
 
-rule rqa_recording:
+rule rqa_batch:
     input:
-        "results/windows/{rec}.nc",
+        WINDOWS_DIR,
     output:
-        "results/rqa/recordings/{rec}.nc",
+        directory(RQA_DIR),
     params:
+        recordings=lambda w: BATCHES[w.batch],
         recurrence=config["recurrence"],
         rqa=config["rqa"],
     threads: 1
@@ -89,24 +93,26 @@ rule rqa_recording:
         runtime=lambda wc, input: 2 + int(input.size_mb / 5),
     group: "recording"
     benchmark:
-        "results/benchmarks/rqa_recording/{rec}.tsv"
+        "results/benchmarks/rqa_batch/{batch}.tsv"
     log:
-        "logs/rqa/{rec}.log",
+        "logs/rqa/{batch}.log",
     conda:
         ENV
     script:
-        "../scripts/rqa_recording.py"
+        "../scripts/rqa_batch.py"
 
 
 rule experiment_cube:
     input:
-        rqa=expand("results/rqa/recordings/{rec}.nc", rec=RECORDINGS.index),
-        validated=expand("results/data/validated/{rec}.json", rec=RECORDINGS.index),
+        rqa=batch_files(RQA_DIR),
+        validated=batch_files(VALIDATED),
     output:
         cube="results/rqa/experiment.nc",
         embedding="results/tables/embedding.csv",
         clearance="results/tables/operating_clearance.csv",
     params:
+        recordings=list(RECORDINGS.index),
+        rqa_files=[str(recording_file(RQA_DIR.format(batch=b), r)) for r, b in RECORDINGS["batch"].items()],
         data_source=DATA_SOURCE,
     threads: 1
     resources:

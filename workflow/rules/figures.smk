@@ -36,12 +36,13 @@ TABLE_4_1 = "results/tables/table4_01_rqa_one_window"
 rule fig_temperatures:
     input:
         recordings=[RECORDINGS.loc[r, "path"] for r in FIG_CASES.bearing_recordings],
-        validated=[f"results/data/validated/{r}.json" for r in FIG_CASES.bearing_recordings],
+        validated=batch_files(VALIDATED, FIG_CASES.bearing_recordings),
     output:
         png=report(f"{FIG_TEMPERATURES}.png", caption="../report/fig7_16.rst", category="Experiment",
                    subcategory="Temperatures"),
         pdf=f"{FIG_TEMPERATURES}.pdf",
     params:
+        recordings=FIG_CASES.bearing_recordings,
         bearing=FIG_BEARING,
         ric_um=25.0,  # the time-series panel shows the clearance nearest this (largest ΔT in Tables 7.3–7.7)
         block_samples=200,  # the trace plots means of 200 samples (0.128 s at 1562.5 Hz)
@@ -113,12 +114,13 @@ rule fig_model_quantifiers:
 rule fig_series:
     input:
         recordings=[RECORDINGS.loc[r, "path"] for r in FIG_CASES.series],
-        validated=[f"results/data/validated/{r}.json" for r in FIG_CASES.series],
+        validated=batch_files(VALIDATED, FIG_CASES.series),
     output:
         png=report([f"{f}.png" for f in FIG_SERIES], caption="../report/fig7_33_35.rst", category="Experiment",
                    subcategory="Normalised series"),
         pdf=[f"{f}.pdf" for f in FIG_SERIES],
     params:
+        recordings=FIG_CASES.series,
         cases=FIG_CASE_META,
         n_show=12000,  # the study's fragments: 12000 samples = 4 windows
         preprocessing=config["preprocessing"],
@@ -140,12 +142,13 @@ rule fig_series:
 
 rule fig_experiment_recurrence:
     input:
-        [f"results/windows/{r}.nc" for r in FIG_CASES.series],
+        batch_files(WINDOWS_DIR, FIG_CASES.series),
     output:
         png=report([f"{f}.png" for f in FIG_EXP_RP], caption="../report/fig7_36_38.rst", category="Experiment",
                    subcategory="Recurrence plots"),
         pdf=[f"{f}.pdf" for f in FIG_EXP_RP],
     params:
+        windows=[str(recording_file(WINDOWS_DIR.format(batch=batch_of(r)), r)) for r in FIG_CASES.series],
         cases=FIG_CASE_META,
         window=0,
         recurrence=config["recurrence"],
@@ -166,8 +169,8 @@ rule fig_experiment_recurrence:
 
 rule table_4_1:
     input:
-        windows=f"results/windows/{TABLE_4_1_REC}.nc",
-        rqa=f"results/rqa/recordings/{TABLE_4_1_REC}.nc",
+        windows=WINDOWS_DIR.format(batch=batch_of(TABLE_4_1_REC)),
+        rqa=RQA_DIR.format(batch=batch_of(TABLE_4_1_REC)),
     output:
         csv=report(f"{TABLE_4_1}.csv", caption="../report/table4_01.rst", category="Tables"),
         md=f"{TABLE_4_1}.md",

@@ -1,16 +1,15 @@
 """Rule experiment_cube: gather the per-recording RQA into results/rqa/experiment.nc (SPEC §10)."""
 
-import json
-
 import pandas as pd
 
 from bearingrqa.cube import experiment_cube, provenance_attrs, read_cube, write_cube
+from bearingrqa.experiment import read_summaries
 from bearingrqa.logs import setup_rule_logging
 
 log = setup_rule_logging(snakemake.log[0], "experiment_cube")
-records = []
-for rqa_path, summary_path in zip(snakemake.input.rqa, snakemake.input.validated, strict=True):
-    records.append((json.load(open(summary_path)), read_cube(rqa_path)))
+summaries = read_summaries(snakemake.input.validated)
+records = [(summaries[rec], read_cube(path))
+           for rec, path in zip(snakemake.params.recordings, snakemake.params.rqa_files, strict=True)]
 cube = experiment_cube(records)
 cube.attrs.update(provenance_attrs(snakemake.config, data_source=snakemake.params.data_source))
 cube.attrs["embedding_mode"] = snakemake.config["embedding"]["mode"]

@@ -1,5 +1,5 @@
 """Rule fig_experiment_recurrence: Figs 7.36–7.38, recurrence plots of the first window of the study's three
-cases, with the recording's own τ and m (results/windows/{rec}.nc) and the fixed-rate threshold of SPEC §8."""
+cases, with the recording's own τ and m (results/windows/{batch}/{rec}.nc) and the fixed-rate threshold of SPEC §8."""
 
 from bearingrqa.cube import read_window
 from bearingrqa.logs import setup_rule_logging
@@ -9,7 +9,7 @@ log = setup_rule_logging(snakemake.log[0], "fig_experiment_recurrence")
 rec = snakemake.params.recurrence
 window = int(snakemake.params.window)
 source = "virtual rig, generated" if snakemake.params.data_source == "virtual-rig" else "measured"
-for k, (path, case) in enumerate(zip(snakemake.input, snakemake.params.cases, strict=True)):
+for k, (path, case) in enumerate(zip(snakemake.params.windows, snakemake.params.cases, strict=True)):
     samples, attrs = read_window(path, window)
     tau, m = int(attrs["tau"]), int(attrs["m"])
     R, eps = recurrence_of_window(samples, tau, m, rec["rate"], rec["norm"], rec["theiler"])

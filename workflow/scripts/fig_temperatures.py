@@ -3,17 +3,16 @@
 Each recording is streamed once (time and voltages only): its mean ring temperatures for panel (b) and,
 for the clearance shown in panel (a), a trace of block means."""
 
-import json
-
 import pandas as pd
 
-from bearingrqa.experiment import RingTemperatureMeans, Thermistor, iter_recording
+from bearingrqa.experiment import RingTemperatureMeans, Thermistor, iter_recording, read_summaries
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.plots import TemperatureTrace, nearest, save_figure, temperature_figure
 
 log = setup_rule_logging(snakemake.log[0], "fig_temperatures")
 thermistor = Thermistor.from_config(snakemake.params.thermal)
-summaries = [json.load(open(p)) for p in snakemake.input.validated]
+by_recording = read_summaries(snakemake.input.validated)
+summaries = [by_recording[rec] for rec in snakemake.params.recordings]
 with_temperatures = [(path, s) for path, s in zip(snakemake.input.recordings, summaries, strict=True)
                      if s["has_temperatures"]]
 shown_ric = nearest([s["ric_um"] for _, s in with_temperatures], [snakemake.params.ric_um])[0] \

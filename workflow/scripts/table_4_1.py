@@ -6,6 +6,7 @@ checked against the stored RQA of the recording, so the table is exactly what th
 import numpy as np
 
 from bearingrqa.cube import read_cube, read_window
+from bearingrqa.experiment import recording_file
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.plots import one_window_table
 from bearingrqa.rqa import QUANTIFIERS, RQASettings, rqa_window
@@ -16,9 +17,9 @@ STUDY_TABLE_4_1 = {"DET": 0.9120, "L": 5.725, "L_max": 2983, "ENTR": 0.281, "LAM
                    "V_max": 24, "T1": 20.1351, "T2": 70.9559, "RPDE": 0.6292, "CLS": 0.5726, "TRANS": 0.5521}
 
 log = setup_rule_logging(snakemake.log[0], "table_4_1")
-stored = read_cube(snakemake.input.rqa)
+stored = read_cube(recording_file(snakemake.input.rqa, snakemake.params.recording))
 w = int(snakemake.params.window)
-window, attrs = read_window(snakemake.input.windows, w)
+window, attrs = read_window(recording_file(snakemake.input.windows, snakemake.params.recording), w)
 tau, m = int(attrs["tau"]), int(attrs["m"])
 settings = RQASettings.from_config({"recurrence": snakemake.params.recurrence, "rqa": snakemake.params.rqa})
 values = rqa_window(window, settings, tau, m)

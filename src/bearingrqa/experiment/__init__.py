@@ -4,7 +4,8 @@ per-recording pipeline from a CSV to windows and RQA files.
 
 Modules: ``recordings`` (schema, manifest, chunked reading), ``rig`` (virtual test rig, generated data),
 ``thermal`` (thermistor divider, operating clearance), ``signal`` (preprocessing chain), ``streaming``
-(the same chain block by block), ``pipeline`` (recording → windows → RQA files).
+(the same chain block by block), ``pipeline`` (recording → windows → RQA files),
+``batching`` (recordings packed into jobs).
 """
 
 from bearingrqa._faces import lazy_exports
@@ -26,6 +27,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "resample_ratio", "resampled_length", "windows", "zscore",
     ),
     "streaming": ("PolyphaseResampler", "StreamConditioner", "condition_windows", "settle_samples",),
+    "batching": ("BATCH_MODES", "batch_ids", "batches", "read_summaries", "recording_file",),
     "pipeline": (
         "model_rqa", "model_windows", "prepare_recording", "prepare_windows", "recording_head", "recording_summary",
         "rqa_dataset", "rqa_windows_file",

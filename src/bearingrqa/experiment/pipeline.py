@@ -39,12 +39,13 @@ RQA_BLOCK_WINDOWS = 256  # windows read and processed at a time: 6 MB of samples
 
 def prepare_windows(
     series: np.ndarray, fs_hz: float, settings: Preprocessing, embedding: EmbeddingSettings,
-    estimate_max_samples: int,
+    estimate_max_samples: int, curves: bool = True,
 ) -> tuple[np.ndarray, EmbeddingResult]:
     """Condition a series held in memory, cut its windows and estimate (τ, m) from its first
-    ``estimate_max_samples`` conditioned samples (the streamed chain of :func:`prepare_recording`)."""
+    ``estimate_max_samples`` conditioned samples (the streamed chain of :func:`prepare_recording`); with
+    ``curves=False`` a fixed embedding skips the MI and FNN curves."""
     cut, conditioner = condition_windows([series], fs_hz, settings, head_samples=estimate_max_samples)
-    return cut, estimate_embedding(conditioner.head()[1], embedding)
+    return cut, estimate_embedding(conditioner.head()[1], embedding, curves)
 
 
 def prepare_recording(
@@ -176,7 +177,7 @@ def model_windows(
     cuts, taus, ms, methods = [], [], [], []
     for ric in simulation["ric"].values:
         cut, result = prepare_windows(simulation["acc_vertical"].sel(ric=ric).values, fs, settings, embedding,
-                                      estimate_max_samples)
+                                      estimate_max_samples, curves=False)  # the model windows keep no curves
         cuts.append(cut)
         taus.append(result.tau)
         ms.append(result.m)

@@ -92,13 +92,32 @@ def _read_text_csv(path: Path, nrows: int | None = None) -> pd.DataFrame:
     return frame
 
 
+OTHER_DELIMITERS = {";": "semicolon", "\t": "tab", "|": "pipe"}
+
+
+def missing_columns_message(path: Path, missing: list[str], required: Sequence[str]) -> str:
+    """Why ``required`` columns are missing: the header as read and, for a lab export with another delimiter
+    (``;`` with decimal commas, tabs), the delimiter that would have matched."""
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        header = fh.readline().rstrip("\r\n")
+    message = f"missing required column(s) {missing}; required: {list(required)}; header as read: {header!r}"
+    for delimiter, name in OTHER_DELIMITERS.items():
+        fields = [f.strip().strip('"') for f in header.split(delimiter)]
+        if set(missing) <= set(fields):
+            message += (f". The header matches with the {name} delimiter {delimiter!r}: the schema wants comma-"
+                        "separated values with '.' as decimal mark; re-export the file, or convert it, e.g. "
+                        f"pandas.read_csv(path, sep={delimiter!r}, decimal=',').to_csv(new_path, index=False)")
+            break
+    return message
+
+
 def read_manifest(path: str | Path, default_fs_hz: float = 1562.5) -> pd.DataFrame:
     """Read and check a manifest; returns it with ``fs_hz`` filled and ``path`` resolved (absolute)."""
     path = Path(path)
     frame = _read_text_csv(path)
     missing = [c for c in MANIFEST_REQUIRED if c not in frame.columns]
     if missing:
-        raise RecordingError(path, f"missing required column(s) {missing}; required: {list(MANIFEST_REQUIRED)}")
+        raise RecordingError(path, missing_columns_message(path, missing, MANIFEST_REQUIRED))
     if frame.empty:
         raise RecordingError(path, "manifest lists no recordings")
     for column in MANIFEST_REQUIRED:
@@ -154,7 +173,7 @@ def recording_columns(path: str | Path) -> list[str]:
     columns = list(_read_text_csv(path, nrows=0).columns)
     missing = [c for c in REQUIRED_COLUMNS if c not in columns]
     if missing:
-        raise RecordingError(path, f"missing required column(s) {missing}", missing[0])
+        raise RecordingError(path, missing_columns_message(path, missing, REQUIRED_COLUMNS), missing[0])
     extra = [c for c in columns if c not in REQUIRED_COLUMNS + OPTIONAL_COLUMNS]
     if extra:
         raise RecordingError(

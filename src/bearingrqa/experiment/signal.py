@@ -53,14 +53,22 @@ def resampled_length(n_samples: int, fs_in_hz: float, fs_out_hz: float) -> int:
     return -((-n_samples * up) // down)
 
 
-def resample(series: np.ndarray, fs_in_hz: float, fs_out_hz: float) -> np.ndarray:
-    """Resample to ``fs_out_hz`` with scipy's polyphase anti-aliasing resampler (no sample dropping)."""
+def resample(series: np.ndarray, fs_in_hz: float, fs_out_hz: float, hold_level: bool = True) -> np.ndarray:
+    """Resample to ``fs_out_hz`` with scipy's polyphase anti-aliasing resampler (no sample dropping).
+
+    ``resample_poly`` pads both ends with zeros, so a DC offset (sensor bias, gravity on a MEMS sensor) becomes
+    a step there and its filter rings for about ten output samples. With ``hold_level`` the first sample's
+    value is subtracted before and added back after, ``resample_poly(x − x₀) + x₀``: a constant offset passes
+    with no edge transient, and the result needs no more than the first sample to stream (chunk borders do
+    not change it)."""
     from scipy import signal as sps
 
+    s = np.asarray(series, dtype=float)
     up, down = resample_ratio(fs_in_hz, fs_out_hz)
     if up == down:
-        return np.asarray(series, dtype=float)
-    return sps.resample_poly(np.asarray(series, dtype=float), up, down)
+        return s
+    level = float(s[0]) if hold_level and len(s) else 0.0
+    return sps.resample_poly(s - level, up, down) + level
 
 
 def zscore(series: np.ndarray) -> np.ndarray:

@@ -5,7 +5,8 @@ window, whatever the recording's length.
 Equal to the whole-series chain to rounding (tests compare the two):
 
 - resampling: scipy's ``resample_poly`` filter applied by ``upfirdn`` to overlapping blocks, with the same
-  zero padding at both ends of the recording;
+  zero padding at both ends of the recording, relative to the first sample's value (``hold_level``: a DC
+  offset leaves no edge transient, :func:`bearingrqa.experiment.signal.resample`);
 - low-pass: ``sosfiltfilt`` of each window on its own segment, extended by ``settle`` samples of the series
   on both sides (clipped at the recording's ends, where ``sosfiltfilt`` pads as it does for the whole
   series); ``settle`` is the number of samples in which the filter's slowest pole decays below 1e-18, so
@@ -37,15 +38,19 @@ class PolyphaseResampler:
     """Block-wise ``scipy.signal.resample_poly`` (Kaiser β = 5 FIR, zero padding at the recording's ends).
 
     ``feed`` returns the output samples that the inputs so far determine; ``finish`` the rest. Their
-    concatenation equals ``resample_poly`` of the whole series (``ceil(n_in·up/down)`` samples).
+    concatenation equals ``resample_poly`` of the whole series (``ceil(n_in·up/down)`` samples); with
+    ``hold_level`` (default) ``resample_poly(x − x₀) + x₀``, x₀ the first sample, so a DC offset leaves no
+    step at the ends (:func:`bearingrqa.experiment.signal.resample`).
     """
 
-    def __init__(self, fs_in_hz: float, fs_out_hz: float):
+    def __init__(self, fs_in_hz: float, fs_out_hz: float, hold_level: bool = True):
         from scipy import signal as sps
 
         self.fs_in_hz, self.fs_out_hz = float(fs_in_hz), float(fs_out_hz)
         self.up, self.down = resample_ratio(fs_in_hz, fs_out_hz)
         self.identity = self.up == self.down
+        self.hold_level = hold_level
+        self.level: float | None = None if hold_level else 0.0  # x₀, subtracted before the FIR, added after
         self.n_in = 0  # inputs fed so far
         self.n_next = 0  # next output index
         if self.identity:
@@ -70,7 +75,7 @@ class PolyphaseResampler:
             return np.empty(0)
         z = sps.upfirdn(self.h, self.buffer, self.up, self.down)
         shift = self.delay - self.start * self.up // self.down
-        out = z[self.n_next + shift: stop + shift]
+        out = z[self.n_next + shift: stop + shift] + self.level
         assert len(out) == stop - self.n_next, "resampler buffer too short"
         self.n_next = stop
         keep_from = max(0, self._first_input(self.n_next)) // self.down * self.down
@@ -85,7 +90,9 @@ class PolyphaseResampler:
         if self.identity:
             self.n_next = self.n_in
             return block.copy()
-        self.buffer = np.concatenate((self.buffer, block))
+        if self.level is None and len(block):
+            self.level = float(block[0])
+        self.buffer = np.concatenate((self.buffer, block - (self.level or 0.0)))
         complete = (self.n_in * self.up - 1) // self.down - self.delay + 1  # outputs whose inputs all arrived
         return self._emit(max(complete, self.n_next))
 

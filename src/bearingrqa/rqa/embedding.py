@@ -173,17 +173,21 @@ def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rt
     return out
 
 
-def estimate_embedding(series: np.ndarray, settings: EmbeddingSettings | None = None) -> EmbeddingResult:
+def estimate_embedding(series: np.ndarray, settings: EmbeddingSettings | None = None,
+                       curves: bool = True) -> EmbeddingResult:
     """(τ, m) of a series with the MI and FNN curves used; ``fixed`` mode returns the configured pair.
 
     τ: first local minimum of I(τ) over 1 … max_tau, else the first zero of the autocorrelation, else
     max_tau. m: smallest d with FNN fraction < fnn_fraction, else max_dim. The curves are computed in both
-    modes (fixed mode computes FNN at the fixed τ) so a report can plot them.
+    modes (fixed mode computes FNN at the fixed τ) so a report can plot them; in fixed mode ``curves=False``
+    skips them (empty curves), since nothing depends on them there.
     """
     st = settings or EmbeddingSettings()
     s = np.asarray(series, dtype=float)
     if s.ndim != 1 or not np.all(np.isfinite(s)):
         raise ValueError("estimate_embedding expects a finite 1-D series")
+    if st.mode == "fixed" and not curves:
+        return EmbeddingResult(st.tau, st.m, np.empty(0), np.empty(0), "fixed")
     mi = mutual_information(s, st.max_tau, st.mi_bins)
     if st.mode == "fixed":
         fnn = false_nearest_neighbours(s, st.tau, st.max_dim, st.fnn_rtol, st.fnn_atol)
