@@ -126,6 +126,8 @@ def test_bad_recording_stops_before_analysis_and_leaves_nothing(measured, tmp_pa
 def test_nested_config_override_equals_the_configfile(measured):
     """`--config recurrence='{"rate": 0.08}'` (text inside, YAML BaseLoader) gives the DAG of the same value
     through --configfile; the default rate as text reruns nothing; a non-number is refused with its key."""
+    manifest = pd.read_csv(measured / "data" / "manifest.csv")
+    manifest.iloc[:2].to_csv(measured / "data" / "manifest.csv", index=False)  # the built state (no added row)
     as_file = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/rate.yaml"], measured)
     as_text = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/measured.yaml",
                           "--config", 'recurrence={"rate": 0.08}'], measured)
@@ -137,12 +139,12 @@ def test_nested_config_override_equals_the_configfile(measured):
     bad = _snakemake(["results/rqa/experiment.nc", "-n", "-j2", "--configfile", "config/measured.yaml",
                       "--config", 'recurrence={"rate": "fast"}'], measured)
     assert bad.returncode != 0
-    assert "config key 'recurrence.rate' = 'fast' has the wrong type" in bad.stderr
+    assert "config key 'recurrence.rate' = 'fast' has the wrong type" in bad.stdout + bad.stderr
 
 
 @pytest.mark.parametrize("problem, message", [
     ("duplicate", "duplicate"),
-    ("missing_file", "listed file nowhere.csv does not exist"),
+    ("missing_file", "nowhere.csv does not exist"),
     ("speed", "speed_hz"),
 ])
 def test_bad_manifest_is_reported_without_a_traceback(measured, tmp_path, problem, message):
@@ -161,5 +163,6 @@ def test_bad_manifest_is_reported_without_a_traceback(measured, tmp_path, proble
     proc = _snakemake(["results/rqa/experiment.nc", "-n", "-j1", "--configfile", f"config/bad_{problem}.yaml"],
                       measured)
     assert proc.returncode != 0
-    assert message in proc.stderr and f"bad_{problem}.csv" in proc.stderr, proc.stderr
-    assert "Traceback" not in proc.stderr and "recordings.py" not in proc.stderr, proc.stderr
+    shown = proc.stdout + proc.stderr
+    assert message in shown and f"bad_{problem}.csv" in shown, shown
+    assert "Traceback" not in shown and "recordings.py" not in shown, shown

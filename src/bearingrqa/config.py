@@ -123,7 +123,8 @@ def _from_text(text: str, types: list[str]) -> Any:
 
 
 def coerce_text_scalars(config: Any, schema: dict[str, Any]) -> Any:
-    """Convert, in place, text where the schema wants a number, an integer, a boolean or null.
+    """Convert, in place, text where the schema wants a number, an integer, a boolean or null, and put every
+    section's keys in the schema's order.
 
     Snakemake parses nested ``--config key='{"rate": 0.06}'`` values with YAML's BaseLoader, so every scalar
     inside arrives as text; ``--configfile`` gives the same value typed. Text that does not spell a value of
@@ -135,6 +136,12 @@ def coerce_text_scalars(config: Any, schema: dict[str, Any]) -> Any:
             sub = props.get(key, extra if isinstance(extra, dict) else None)
             if sub is not None:
                 config[key] = coerce_text_scalars(value, sub)
+        # keys in the schema's order: an override (`--config rqa='{"v_min": 2, "l_min": 2}'`) merged in another
+        # order must not read as a changed rule parameter (Snakemake compares params as written)
+        rank = {key: i for i, key in enumerate(props)}
+        ordered = sorted(config.items(), key=lambda item: rank.get(item[0], len(rank)))
+        config.clear()
+        config.update(ordered)
         return config
     if isinstance(config, list):
         items = schema.get("items")
