@@ -130,6 +130,10 @@ recurrence:
   rate: 0.05                         # fixed recurrence rate RR
   norm: max                          # max | euclidean
   theiler: 1                         # Theiler window w (1: only the main diagonal excluded)
+  threshold: rate                    # rate: ε from the fixed recurrence rate above (the study's method, SPEC §8)
+                                     # | epsilon: a fixed ε, as most RQA work and every other package offers
+  epsilon: 1.0                       # fixed ε (threshold: epsilon); the windows are z-scored, so ≈ units of σ
+  epsilon_scale: absolute            # absolute: ε in the units of the analysed series | std: ε x the window's std
 
 # §9 RQA
 rqa:

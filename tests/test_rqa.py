@@ -337,3 +337,51 @@ def test_settings_from_config_and_attrs():
         RQASettings(norm="manhattan")
     with pytest.raises(ValueError):
         RQASettings(theiler=0)
+
+
+# ------------------------------------------------------------------------------------------ fixed epsilon
+
+@pytest.mark.parametrize("norm", ["max", "euclidean"])
+@pytest.mark.parametrize("theiler", [1, 3])
+@pytest.mark.parametrize("scale", ["absolute", "std"])
+@pytest.mark.parametrize("n,m,tau", [(24, 2, 1), (120, 3, 4), (316, 3, 8)])
+def test_fixed_epsilon_window_matches_brute_force(norm, theiler, scale, n, m, tau):
+    """All 13 values at a fixed ε (absolute, or × the window's std) against the dense oracle, R = d <= ε."""
+    rng = np.random.default_rng(3 * n + theiler)
+    t = np.arange(n)
+    s = 2.5 * (np.sin(0.21 * t) + 0.5 * np.sin(0.21 * 1.618 * t) + 0.2 * rng.standard_normal(n))
+    st = RQASettings(norm=norm, theiler=theiler, threshold="epsilon", epsilon=0.4, epsilon_scale=scale)
+    got = rqa_window(s, st, tau, m)
+    eps = 0.4 * np.std(s) if scale == "std" else 0.4
+    assert got["epsilon"] == pytest.approx(eps, rel=1e-15)
+    emb = embed(s, m, tau)
+    R = distances(emb, norm) <= got["epsilon"]
+    _assert_same(got, oracle_rqa(R, theiler))
+    assert got["RR"] == pytest.approx((R & (np.abs(t[:len(emb), None] - t[None, :len(emb)]) >= theiler)).sum()
+                                      / pair_count(len(emb), theiler), rel=1e-12)
+
+
+def test_fixed_epsilon_at_the_rate_threshold_equals_the_fixed_rate():
+    """ε set to the fixed-rate threshold of a window gives the fixed-rate result, value for value."""
+    s = np.random.default_rng(11).standard_normal(600).cumsum()
+    at_rate = rqa_window(s, RQASettings(rate=0.07), 4, 3)
+    at_eps = rqa_window(s, RQASettings(threshold="epsilon", epsilon=at_rate["epsilon"]), 4, 3)
+    for key in OUTPUTS:
+        assert at_eps[key] == at_rate[key] or (math.isnan(at_eps[key]) and math.isnan(at_rate[key])), key
+    batch = rqa_windows(np.stack([s, s[::-1]]), RQASettings(threshold="epsilon", epsilon=at_rate["epsilon"]), 4, 3,
+                        threads=2)
+    assert batch["DET"][0] == at_rate["DET"]
+
+
+def test_fixed_epsilon_settings_config_and_attrs():
+    st = RQASettings.from_config({"recurrence": {"threshold": "epsilon", "epsilon": 1.2, "epsilon_scale": "std"}})
+    assert (st.threshold, st.epsilon, st.epsilon_scale) == ("epsilon", 1.2, "std")
+    attrs = settings_attrs(st)
+    assert attrs["rqa_threshold"] == "epsilon" and attrs["rqa_epsilon"] == 1.2 and "rqa_rate" not in attrs
+    assert "standard deviation" in attrs["rqa_threshold_method"]
+    assert "rqa_epsilon" not in settings_attrs(RQASettings()) and settings_attrs(RQASettings())["rqa_rate"] == 0.05
+    assert st.window_epsilon(np.array([0.0, 2.0])) == pytest.approx(1.2)  # std of [0, 2] is 1
+    assert RQASettings().window_epsilon(np.ones(3)) is None
+    for bad in ({"threshold": "radius"}, {"epsilon": -1.0}, {"epsilon_scale": "percent"}):
+        with pytest.raises(ValueError):
+            RQASettings(**bad)

@@ -138,11 +138,12 @@ def temperature_figure(series: Sequence[RingTemperatures], means: pd.DataFrame |
 
 # ---- recurrence plots ----------------------------------------------------------------------------------
 def recurrence_of_window(window: np.ndarray, tau: int, m: int, rate: float = 0.05, norm: str = "max",
-                         theiler: int = 1) -> tuple[np.ndarray, float]:
-    """(R, ε): the dense recurrence matrix of one window at the fixed recurrence rate (SPEC §8), the same ε
-    as the RQA, with the Theiler band filled back in (pairs |i − j| < w with d_ij <= ε) for display."""
+                         theiler: int = 1, epsilon: float | None = None) -> tuple[np.ndarray, float]:
+    """(R, ε): the dense recurrence matrix of one window at the fixed recurrence rate (SPEC §8) or at a fixed
+    ``epsilon``, the same ε as the RQA, with the Theiler band filled back in (pairs |i − j| < w with d_ij <= ε)
+    for display."""
     emb = delay_embed(np.asarray(window, dtype=float), int(m), int(tau))
-    bits, eps = recurrence_bits(emb, rate, norm, theiler)
+    bits, eps = recurrence_bits(emb, rate, norm, theiler, epsilon)
     R = unpack_rows(bits, emb.shape[0])
     N = emb.shape[0]
     for q in range(int(theiler)):

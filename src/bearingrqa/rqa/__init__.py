@@ -17,6 +17,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "recurrence_bits", "recurrence_matrix", "theiler_mask", "threshold_rank", "unpack_rows",
     ),
     "quantifiers": (
-        "OUTPUTS", "QUANTIFIERS", "RQASettings", "rqa_from_matrix", "rqa_window", "rqa_windows", "settings_attrs",
+        "EPSILON_SCALES", "OUTPUTS", "QUANTIFIERS", "RQASettings", "THRESHOLDS", "rqa_from_matrix", "rqa_window",
+        "rqa_windows", "settings_attrs",
     ),
 })

@@ -496,9 +496,18 @@ def threshold_rank(n_all, rate):
     return k, (k + 1) // 2
 
 
+THRESHOLD_RATE = 0  # ε from the fixed recurrence rate (SPEC §8)
+THRESHOLD_EPSILON = 1  # ε given, in the units of the series
+THRESHOLD_EPSILON_STD = 2  # ε given as a fraction of the window's standard deviation (ddof 0)
+
+
 @nb.njit(cache=True)
-def window_rqa(series, tau, m, norm, rate, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode, out):
-    """Threshold + matrix + all quantifiers for one window; NaN everywhere for a window with a NaN."""
+def window_rqa(series, tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode, rpde_mode,
+               trans_mode, out):
+    """Threshold + matrix + all quantifiers for one window; NaN everywhere for a window with a NaN.
+
+    ``threshold`` is the recurrence rate (``THRESHOLD_RATE``) or ε (``THRESHOLD_EPSILON``, or a fraction of
+    the series' standard deviation with ``THRESHOLD_EPSILON_STD``)."""
     for t in range(series.shape[0]):
         if not np.isfinite(series[t]):
             out[:] = np.nan
@@ -511,19 +520,24 @@ def window_rqa(series, tau, m, norm, rate, theiler, l_min, v_min, entr_mode, rpd
     x = padded_embedding(series, tau, m)
     W = x.shape[1] >> 6
     bits = np.zeros((N, W), np.uint64)
-    _, rank = threshold_rank(n_all, rate)
-    eps, _ = threshold_and_pack(x, N, theiler, norm, rank, bits)
+    if threshold_mode == THRESHOLD_RATE:
+        _, rank = threshold_rank(n_all, threshold)
+        eps, _ = threshold_and_pack(x, N, theiler, norm, rank, bits)
+    else:
+        eps = threshold * np.std(series) if threshold_mode == THRESHOLD_EPSILON_STD else threshold
+        _pack_upper_leq(x, N, theiler, norm, eps, bits)
     mirror_upper(bits, N)
     quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode, out)
     out[13] = eps
 
 
 @nb.njit(cache=True, parallel=True)
-def windows_rqa(windows, tau, m, norm, rate, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode):
+def windows_rqa(windows, tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode, rpde_mode,
+                trans_mode):
     """``window_rqa`` over the rows of ``windows`` (prange: as many threads as numba's current setting)."""
     n_win = windows.shape[0]
     out = np.empty((n_win, N_OUT))
     for w in nb.prange(n_win):
-        window_rqa(windows[w], tau, m, norm, rate, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode,
-                   out[w])
+        window_rqa(windows[w], tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode,
+                   rpde_mode, trans_mode, out[w])
     return out

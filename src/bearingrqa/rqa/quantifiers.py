@@ -29,6 +29,8 @@ OUTPUTS = (*QUANTIFIERS, "epsilon")
 _ENTR = {"log_lines": K.ENTR_LOG_LINES, "none": K.ENTR_NONE}
 _RPDE = {"t_max": K.RPDE_T_MAX, "n": K.RPDE_N}
 _TRANS = {"triples": K.TRANS_TRIPLES, "a2": K.TRANS_A2}
+THRESHOLDS = ("rate", "epsilon")
+EPSILON_SCALES = ("absolute", "std")
 
 
 @dataclass(frozen=True)
@@ -38,12 +40,17 @@ class RQASettings:
     ``entropy_normalisation``: ``log_lines`` (ENTR / ln(N − l_min + 1)) or ``none``;
     ``rpde_normalisation``: ``t_max`` (H / ln t_max, CRP Toolbox) or ``n`` (H / ln(N − 2), the longest
     white line a column can hold; Little et al. 2007); ``trans_denominator``: ``triples`` (Σ k(k − 1),
-    Eq 4.38) or ``a2`` (Σ(A²) = Σ k², CRP Toolbox).
+    Eq 4.38) or ``a2`` (Σ(A²) = Σ k², CRP Toolbox). ``threshold``: ``rate`` (ε from the fixed recurrence
+    rate, the study's choice, SPEC §8) or ``epsilon`` (a fixed ε, in the units of the analysed series with
+    ``epsilon_scale = "absolute"``, or a fraction of each window's standard deviation with ``"std"``).
     """
 
     rate: float = 0.05
     norm: str = "max"
     theiler: int = 1
+    threshold: str = "rate"
+    epsilon: float = 1.0
+    epsilon_scale: str = "absolute"
     l_min: int = 2
     v_min: int = 2
     entropy_normalisation: str = "log_lines"
@@ -52,6 +59,12 @@ class RQASettings:
 
     def __post_init__(self):
         _check(self.rate, self.norm, self.theiler)
+        if self.threshold not in THRESHOLDS:
+            raise ValueError(f"threshold must be one of {THRESHOLDS}, not {self.threshold!r}")
+        if self.epsilon_scale not in EPSILON_SCALES:
+            raise ValueError(f"epsilon_scale must be one of {EPSILON_SCALES}, not {self.epsilon_scale!r}")
+        if not (np.isfinite(self.epsilon) and self.epsilon >= 0):
+            raise ValueError(f"epsilon must be a finite number >= 0, not {self.epsilon}")
         if self.l_min < 1 or self.v_min < 1:
             raise ValueError("l_min and v_min must be >= 1")
         for name, allowed in (("entropy_normalisation", _ENTR), ("rpde_normalisation", _RPDE),
@@ -68,6 +81,9 @@ class RQASettings:
             rate=float(rec.get("rate", 0.05)),
             norm=str(rec.get("norm", "max")),
             theiler=int(rec.get("theiler", 1)),
+            threshold=str(rec.get("threshold", "rate")),
+            epsilon=float(rec.get("epsilon", 1.0)),
+            epsilon_scale=str(rec.get("epsilon_scale", "absolute")),
             l_min=int(rq.get("l_min", 2)),
             v_min=int(rq.get("v_min", 2)),
             entropy_normalisation=str(rq.get("entropy_normalisation", "log_lines")),
@@ -79,11 +95,38 @@ class RQASettings:
         return (int(self.theiler), int(self.l_min), int(self.v_min), _ENTR[self.entropy_normalisation],
                 _RPDE[self.rpde_normalisation], _TRANS[self.trans_denominator])
 
+    def window_epsilon(self, window: np.ndarray) -> float | None:
+        """The fixed ε of a window (``epsilon``, or ``epsilon`` × its standard deviation); None at fixed rate."""
+        if self.threshold == "rate":
+            return None
+        return float(self.epsilon * np.std(window)) if self.epsilon_scale == "std" else float(self.epsilon)
+
+    def threshold_label(self) -> str:
+        """``RR = 0.05`` or ``fixed ε = 1.2`` (``× σ`` with the std scale), for captions."""
+        if self.threshold == "rate":
+            return f"RR = {self.rate:g}"
+        return f"fixed ε = {self.epsilon:g}" + (" × σ" if self.epsilon_scale == "std" else "")
+
+    def _threshold(self) -> tuple[int, float]:
+        """(kernel threshold mode, rate or ε)."""
+        if self.threshold == "rate":
+            return K.THRESHOLD_RATE, float(self.rate)
+        mode = K.THRESHOLD_EPSILON_STD if self.epsilon_scale == "std" else K.THRESHOLD_EPSILON
+        return mode, float(self.epsilon)
+
 
 def settings_attrs(settings: RQASettings) -> dict[str, Any]:
     """NetCDF-ready attributes recording the definitions used (prefix ``rqa_``)."""
     attrs = {f"rqa_{k}": v for k, v in asdict(settings).items()}
-    attrs["rqa_threshold_method"] = "fixed recurrence rate, k-th smallest of N_all ordered pairs (SPEC 8)"
+    if settings.threshold == "rate":
+        for key in ("rqa_epsilon", "rqa_epsilon_scale"):  # not used: the cube says only what defines it
+            attrs.pop(key)
+        attrs["rqa_threshold_method"] = "fixed recurrence rate, k-th smallest of N_all ordered pairs (SPEC 8)"
+    else:
+        attrs.pop("rqa_rate")
+        unit = ("x the window's standard deviation (ddof 0)" if settings.epsilon_scale == "std"
+                else "in the units of the analysed series")
+        attrs["rqa_threshold_method"] = f"fixed epsilon = {settings.epsilon:g} {unit}, R_ij = (d_ij <= epsilon)"
     attrs["rqa_quantifiers"] = " ".join(QUANTIFIERS)
     return attrs
 
@@ -107,13 +150,14 @@ def rqa_from_matrix(matrix: np.ndarray, settings: RQASettings | None = None) -> 
 
 
 def rqa_window(series_1d: np.ndarray, settings: RQASettings, tau: int, m: int) -> dict[str, float]:
-    """Embed (τ, m), threshold at the fixed rate, and return the 13 values plus ``epsilon``."""
+    """Embed (τ, m), threshold (fixed rate or fixed ε, ``settings.threshold``), and return the 13 values plus
+    ``epsilon`` (the ε used)."""
     s = np.ascontiguousarray(series_1d, dtype=float)
     if s.ndim != 1:
         raise ValueError("rqa_window expects a 1-D series")
     out = np.empty(K.N_OUT)
     w, l_min, v_min, entr, rpde, trans = settings._codes()
-    K.window_rqa(s, int(tau), int(m), NORMS[settings.norm], float(settings.rate), w, l_min, v_min, entr,
+    K.window_rqa(s, int(tau), int(m), NORMS[settings.norm], *settings._threshold(), w, l_min, v_min, entr,
                  rpde, trans, out)
     return {name: float(out[i]) for i, name in enumerate(OUTPUTS)}
 
@@ -129,7 +173,7 @@ def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
     if win.ndim != 2:
         raise ValueError("rqa_windows expects a 2-D array (window, sample)")
     w, l_min, v_min, entr, rpde, trans = settings._codes()
-    args = (int(tau), int(m), NORMS[settings.norm], float(settings.rate), w, l_min, v_min, entr, rpde, trans)
+    args = (int(tau), int(m), NORMS[settings.norm], *settings._threshold(), w, l_min, v_min, entr, rpde, trans)
     threads = max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS, win.shape[0] or 1))
     if threads == 1:
         out = np.empty((win.shape[0], K.N_OUT))

@@ -94,8 +94,9 @@ def distance_matrix(emb: np.ndarray, norm: str = "max") -> np.ndarray:
 
 
 def recurrence_bits(emb: np.ndarray, rate: float = 0.05, norm: str = "max",
-                    theiler: int = 1) -> tuple[np.ndarray, float]:
-    """(bits, ε): A = R with the Theiler band removed, bit-packed by rows, and the fixed-rate threshold.
+                    theiler: int = 1, epsilon: float | None = None) -> tuple[np.ndarray, float]:
+    """(bits, ε): A = R with the Theiler band removed, bit-packed by rows, and the threshold: the fixed-rate
+    one of SPEC §8, or ``epsilon`` when given (R_ij = d_ij <= ε).
 
     ``bits`` has shape (N, ⌈N/64⌉), dtype uint64; ``A_ij = bits[i, j // 64] >> (j % 64) & 1``.
     """
@@ -106,6 +107,10 @@ def recurrence_bits(emb: np.ndarray, rate: float = 0.05, norm: str = "max",
     n_all = n_pairs(N, theiler)
     if n_all == 0:
         return bits, float("nan")
+    if epsilon is not None:
+        K._pack_upper_leq(x, N, int(theiler), NORMS[norm], float(epsilon), bits)
+        K.mirror_upper(bits, N)
+        return bits, float(epsilon)
     _, rank = threshold_rank(N, rate, theiler)
     eps, _ = K.threshold_and_pack(x, N, int(theiler), NORMS[norm], rank, bits)
     K.mirror_upper(bits, N)
