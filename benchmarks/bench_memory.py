@@ -16,25 +16,19 @@ duration: compare the rows of the short and the long recording.
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import re
-import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import yaml
+from _scratch import job_peaks, library_env, machine, scratch_workflow
 
 from bearingrqa.experiment import Thermistor
 
-REPO = Path(__file__).resolve().parents[1]
 TARGETS = ["results/rqa/experiment.nc", "fig_temperatures", "fig_series", "table_4_1", "fig_experiment_recurrence"]
-PEAK = re.compile(r"job ended after ([0-9.]+) s, peak memory ([0-9]+) MB")
 
 
 def write_recording(path: Path, fs_hz: float, minutes: float, seed: int, rows_per_write: int = 1_000_000) -> None:
@@ -55,11 +49,8 @@ def write_recording(path: Path, fs_hz: float, minutes: float, seed: int, rows_pe
             frame.to_csv(fh, index=False, header=lo == 0, float_format="%.10g")
 
 
-def scratch_workflow(root: Path, fs_hz: float, minutes: list[float]) -> dict[str, float]:
-    """A copy of the workflow analysing the synthetic recordings; returns {recording file: CSV size in MB}."""
-    for name in ("Snakefile", "workflow", "config"):
-        src = REPO / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+def long_recordings(root: Path, fs_hz: float, minutes: list[float]) -> dict[str, float]:
+    """Synthetic recordings and a manifest in the scratch workflow ``root``; returns {file: CSV size in MB}."""
     data = root / "data"
     data.mkdir()
     rows, sizes = [], {}
@@ -76,16 +67,6 @@ def scratch_workflow(root: Path, fs_hz: float, minutes: list[float]) -> dict[str
     return sizes
 
 
-def peaks(root: Path) -> pd.DataFrame:
-    found = []
-    for log in sorted((root / "logs").rglob("*.log")):
-        match = PEAK.search(log.read_text())
-        if match:
-            found.append({"job": str(log.relative_to(root / "logs")), "wall_s": float(match[1]),
-                          "peak_mb": int(match[2])})
-    return pd.DataFrame(found)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--minutes", type=float, nargs="+", default=[10.0, 60.0])
@@ -93,26 +74,19 @@ def main() -> None:
     parser.add_argument("--workdir", type=Path, default=None)
     parser.add_argument("--keep", action="store_true", help="keep the scratch directory")
     args = parser.parse_args()
-    root = Path(tempfile.mkdtemp(prefix="bearingrqa-memory-", dir=args.workdir))
-    try:
-        sizes = scratch_workflow(root, args.fs, args.minutes)
+    with scratch_workflow(("Snakefile", "workflow", "config"), args.workdir, args.keep,
+                          prefix="bearingrqa-memory-") as root:
+        sizes = long_recordings(root, args.fs, args.minutes)
         t0 = time.perf_counter()
         cmd = [sys.executable, "-m", "snakemake", *TARGETS, "-j1", "--configfile", "config/long.yaml",
                "--quiet", "rules"]
-        subprocess.run(cmd, cwd=root, check=True, env={**os.environ, "PYTHONPATH": str(REPO / "src")})
-        table = peaks(root)
-        print(f"\nmachine: {platform.node()} {platform.machine()}, {os.cpu_count()} CPUs, Python "
-              f"{platform.python_version()}; recordings at {args.fs:g} Hz: "
+        subprocess.run(cmd, cwd=root, check=True, env=library_env())
+        table = job_peaks(root)
+        print(f"\nmachine: {machine()}; recordings at {args.fs:g} Hz: "
               + ", ".join(f"{name} {mb:.0f} MB" for name, mb in sizes.items())
               + f"; snakemake -j1 took {time.perf_counter() - t0:.0f} s")
         print(table.to_string(index=False))
         print(f"largest peak: {table['peak_mb'].max()} MB")
-    finally:
-        if args.keep:
-            print(f"kept {root}")
-        else:
-            shutil.rmtree(root, ignore_errors=True)
-
 
 if __name__ == "__main__":
     main()

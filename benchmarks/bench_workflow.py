@@ -12,22 +12,16 @@ machine it ran on, so the next change can be compared with this one.
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import re
 import resource
-import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 import pandas as pd
+from _scratch import job_peaks, library_env, machine, scratch_workflow
 
-REPO = Path(__file__).resolve().parents[1]
 COPIED = ("Snakefile", "workflow", "config", "notebooks")
-PEAK = re.compile(r"job ended after ([0-9.]+) s, peak memory ([0-9]+) MB")
 
 
 def job_times(root: Path) -> pd.DataFrame:
@@ -44,10 +38,6 @@ def job_times(root: Path) -> pd.DataFrame:
     return table
 
 
-def job_peaks_mb(root: Path) -> list[int]:
-    return [int(m[2]) for log in (root / "logs").rglob("*.log") if (m := PEAK.search(log.read_text()))]
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("targets", nargs="*", help="targets (default: rule all)")
@@ -56,36 +46,25 @@ def main() -> None:
     parser.add_argument("--workdir", type=Path, default=None, help="where the scratch folder is made")
     parser.add_argument("--keep", action="store_true", help="keep the scratch folder")
     args = parser.parse_args()
-    root = Path(tempfile.mkdtemp(prefix="bearingrqa-workflow-", dir=args.workdir))
-    try:
-        for name in COPIED:
-            src = REPO / name
-            (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    with scratch_workflow(COPIED, args.workdir, args.keep, prefix="bearingrqa-workflow-") as root:
         cmd = [sys.executable, "-m", "snakemake", *args.targets, "-j", str(args.cores), "--quiet", "rules"]
         if args.configfile:
             cmd += ["--configfile", args.configfile]
-        env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")])}
         t0 = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
+        proc = subprocess.run(cmd, cwd=root, env=library_env(), capture_output=True, text=True)
         wall = time.perf_counter() - t0
         if proc.returncode:
             sys.exit(f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}")
         peak_process_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
         table = job_times(root)
-        peaks = job_peaks_mb(root)
-        print(f"machine: {platform.node()} {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} CPUs, "
-              f"Python {platform.python_version()}; config: config/config.yaml"
+        peaks = job_peaks(root)["peak_mb"]
+        print(f"machine: {machine()}; config: config/config.yaml"
               + (f" + {args.configfile}" if args.configfile else "") + f"; snakemake -j{args.cores} "
               + (" ".join(args.targets) or "(rule all)"))
         print(f"wall time {wall:.1f} s ({wall / 60:.2f} min), {int(table['jobs'].sum())} jobs, job time sum "
-              f"{table['sum_s'].sum():.0f} s; largest job peak {max(peaks, default=0)} MB, largest process "
-              f"{peak_process_mb:.0f} MB")
+              f"{table['sum_s'].sum():.0f} s; largest job peak {peaks.max() if len(peaks) else 0} MB, largest "
+              f"process {peak_process_mb:.0f} MB")
         print(table.round(2).to_string())
-    finally:
-        if args.keep:
-            print(f"kept {root}")
-        else:
-            shutil.rmtree(root, ignore_errors=True)
 
 
 if __name__ == "__main__":
