@@ -25,6 +25,8 @@ include: "workflow/rules/model.smk"
 include: "workflow/rules/rig.smk"
 include: "workflow/rules/experiment.smk"
 include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/robustness.smk"
+include: "workflow/rules/monitoring.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 
@@ -39,6 +41,8 @@ rule all:
         rules.model_cube.output,
         rules.sensitivity.output,
         rules.sensitivity_figures.input,
+        rules.robustness.input,
+        rules.monitoring.input,
         rules.validate.output,
         rules.figures.input,
         rules.table_4_1.output,

@@ -147,3 +147,70 @@ rqa:
 sensitivity:
   normal_class: CN                   # the class whose range counts as a hit
   middle_fit_clearances: 4           # fit (b) uses the middle 4 of the 6 clearances
+
+# §13 Findings against chance (beyond the study; issue 13): chance levels, p-values, intervals, damping scan
+robustness:
+  seed: null                         # null => the top-level seed (own SeedSequence streams, spawn key 13013)
+  alpha: 0.05                        # a verdict's statistic with one-sided p >= alpha is "indistinguishable from chance"
+  permutations: 1000                 # B: clearance labels permuted within each (bearing, speed), sensitivity and η²
+  noise_draws: 2000                  # Monte Carlo draws of Gaussian noise per bearing design (noise chance level)
+  bootstrap: 1000                    # bootstrap replicates (bearings, and windows within recordings)
+  model_permutations: 1000           # permutations along the clearance axis of the model verdicts
+  study_design:                      # the study's Table 7.10 design, for the null of its printed counts
+    bearings: 10                     # bearings per cell (the printed % are counts of 10)
+    ric_um: [8.0, 16.0, 25.0, 32.0, 40.0, 48.0]  # nominal clearances, µm (fit (b): the middle 4)
+    mounted_ric_sd_um: 1.0           # mounting scatter of each recording's clearance, µm (SPEC §13 reference)
+    draws: 2000                      # Monte Carlo draws of the whole printed table under noise
+  damping_scan:                      # grid over the damping law c = c0 (1 - k_ric RIC/ric_ref) (1 + k_f ...)
+    c0_Ns_per_m: [100.0, 300.0, 900.0]  # c0, N·s/m (the model's default 300 is an assumption, SPEC §2)
+    k_ric: [0.0, 0.5, 0.9]           # slope of the damping over the clearance (1); c must stay >= 0
+    force_y_N: []                    # optional axis: vertical load F_y, N; [] => model.force_y_N only
+    waviness_scale: []               # optional axis: factor on both waviness amplitudes; [] => 1 only
+    speeds_hz: [10.0, 30.0, 50.0]    # shaft speeds of each point's sweep, Hz; [] => model.sweep.speeds_hz
+    ric_points: 20                   # at most this many clearances, evenly from the model sweep's grid (µm)
+    revolutions: null                # recorded revolutions (null => model.integration.revolutions); raised
+                                     # where needed to give one analysis window
+    permutations: 200                # permutations along the clearance axis per point (chance levels)
+    jobs: 2                          # scan jobs (points shared round robin); 9 points x 20 RIC x 3 speeds:
+                                     # ~ 90 s on 2 idle cores
+
+# §14 Clearance monitoring (beyond the study, issue 14): features of every recording from the windows the RQA
+# uses — the 12 RQA quantifiers and classical indicators of the raw (m/s², before the z-score) and of the
+# conditioned series — and scikit-learn models of the clearance, cross-validated leaving one group out.
+monitoring:
+  target: operating_ric_um           # regression target: a numeric column of results/monitoring/features.csv
+                                     # (manifest or summary column; here the operating clearance, µm); null: none
+  classes: ric_um                    # classification target: each value of this column is a class (here the
+                                     # nominal clearance, µm); null: no classification
+  normal_class: CN                   # binary task "`classes` value in bearing.clearance_classes_um[CN] or not";
+                                     # null: none
+  group: bearing                     # cross-validation groups: leave one out, so no group is in training and test
+  per_speed: true                    # also one model per speed (the pooled model always, with speed_hz an input)
+  feature_sets:                      # name: feature groups (rqa: the 12 RQA quantifiers; raw: classical
+    rqa: [rqa]                       # indicators of the raw acceleration; cond: the same of the conditioned
+    classical: [raw, cond]           # series, blind to amplitude like the RQA)
+    both: [rqa, raw, cond]
+    classical_conditioned: [cond]
+  comparisons:                       # [a, b]: gain of set a over set b, with a paired bootstrap interval
+    - [both, classical]              # does RQA add to the classical indicators?
+    - [rqa, classical_conditioned]   # RQA against classical indicators equally blind to amplitude
+    - [rqa, classical]
+  statistics: [mean, std]            # per-recording statistics of the window values used as features
+  regression: ridge                  # ridge (RidgeCV over ridge_alphas) | random_forest
+  classification: logistic           # logistic (class-balanced, C = logistic_c) | random_forest (class-balanced)
+  ridge_alphas: [0.01, 0.1, 1.0, 10.0, 100.0, 1000.0, 10000.0]  # chosen per fit by efficient leave-one-out
+  logistic_c: 0.1                    # inverse L2 penalty of the logistic regression (standardised features)
+  n_estimators: 100                  # trees of a random forest (seeded, one thread)
+  bootstrap: 1000                    # B: resamples of the groups (bearings) with replacement per interval
+  confidence: 0.95                   # percentile interval
+  importance_set: both               # feature set of the pooled models that get a permutation importance; null
+  importance_repeats: 3              # permutations per feature and held-out group
+  importance_top: 15                 # strongest features listed and drawn
+  seed: null                         # null: the top-level seed
+  welch_segment_samples: 1500        # Welch PSD segment (Hann, 50 % overlap): 1.04 Hz bins at 1562.5 Hz
+  band_halfwidth: 0.05               # bands f × (1 ± 0.05) around each line, at least its nearest bin
+  harmonics: [1, 2]                  # of the shaft frequency and of FTF, BPFO, BPFI, BSF (Table 6.7 × speed)
+  envelope_band_raw_hz: [250.0, 700.0]         # band-pass before the Hilbert envelope of the raw signal, Hz:
+                                               # around the housing resonance, below the 781 Hz Nyquist limit
+  envelope_band_conditioned_hz: [20.0, 95.0]   # the same for the conditioned series: below its 100 Hz low-pass
+  envelope_filter_order: 4           # Butterworth band-pass, zero-phase

@@ -24,3 +24,14 @@ model:
     ric_stop_um: 50.0
     ric_step_um: 0.5
     speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
+robustness:                          # issue 13: the fine damping scan (48 points x 34 RIC x 5 speeds, ≈ 1.1 core-h)
+  damping_scan:
+    c0_Ns_per_m: [50.0, 100.0, 200.0, 300.0, 450.0, 700.0, 1000.0, 1500.0]  # N·s/m
+    k_ric: [0.0, 0.2, 0.4, 0.5, 0.7, 0.9]
+    speeds_hz: []                    # [] => all model.sweep.speeds_hz
+    ric_points: 34                   # every 3rd clearance of the 0.5 µm sweep: 1.5 µm steps
+    permutations: 1000
+    jobs: 24                         # two points per job
+monitoring:                          # issue 14: the same models; more resamples where a cluster has the time
+  bootstrap: 5000                    # resamples of the bearings per interval
+  importance_repeats: 10             # permutations per feature and held-out bearing (both: model job 11 -> 15 s)

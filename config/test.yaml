@@ -16,3 +16,18 @@ model:
   orbits:
     speed_hz: 30.0
     ric_um: [5.5, 30.0]
+robustness:                          # small nulls and a 2-point damping scan: the tests' report build stays quick
+  permutations: 200
+  noise_draws: 500
+  bootstrap: 200
+  model_permutations: 200
+  study_design:
+    draws: 500
+  damping_scan:
+    c0_Ns_per_m: [300.0]
+    k_ric: [0.5, 0.9]
+    speeds_hz: [30.0]
+    permutations: 50
+    jobs: 1
+monitoring:
+  bootstrap: 200

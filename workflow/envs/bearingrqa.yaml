@@ -10,6 +10,7 @@ dependencies:
       - snakemake-executor-plugin-slurm==2.8.0
       - numpy==2.4.6
       - scipy==1.17.1
+      - scikit-learn==1.9.1
       - numba==0.68.1
       - xarray==2026.9.0
       - netCDF4==1.7.5.1.post1

@@ -4,10 +4,12 @@
 #   results/report/index.html
 # Target: `snakemake -j2 report` (builds only what the notebooks read).
 # Needs: ENV, DATA_SOURCE (common.smk); MODEL_BIF_FIGS, MODEL_ORBIT_FIGS, MODEL_FFT_FIGS (model.smk);
-# rules.sensitivity and rules.fig_quantifier_fits (sensitivity.smk); the figure rules of figures.smk.
+# rules.sensitivity and rules.fig_quantifier_fits (sensitivity.smk); the figure rules of figures.smk;
+# rules.monitoring_table, rules.monitoring_models, rules.fig_monitoring (monitoring.smk); the rules, ROB_CHANCE and
+# ROB_SCAN_FIGURES of robustness.smk.
 # Include after those files.
 
-REPORT_NOTEBOOKS = ["model", "experiment", "sensitivity"]
+REPORT_NOTEBOOKS = ["model", "experiment", "sensitivity", "monitoring", "robustness"]
 REPORT_DIR = "results/report"
 REPORT_PNG = lambda paths: [str(p) for p in paths if str(p).endswith(".png")]  # plain paths, no report flags
 
@@ -21,6 +23,7 @@ REPORT_INPUTS = {
         "fig_fft": [f"{f}.png" for f in MODEL_FFT_FIGS],
         "fig_recurrence": REPORT_PNG(rules.fig_model_recurrence.output),
         "fig_quantifiers": REPORT_PNG(rules.fig_model_quantifiers.output),
+        "chance": str(rules.model_significance.output.chance),
     },
     "experiment": {
         "cube": "results/rqa/experiment.nc",
@@ -38,13 +41,34 @@ REPORT_INPUTS = {
         "tables": [str(p) for p in rules.sensitivity.output.csv],
         "comparison": str(rules.sensitivity.output.comparison_csv),
         "fig_fits": REPORT_PNG(rules.fig_quantifier_fits.output),
+        "chance": str(rules.significance.output.chance_sensitivity),
+    },
+    "monitoring": {
+        "features": str(rules.monitoring_table.output.csv),
+        **{name: str(getattr(rules.monitoring_models.output, name))
+           for name in ("scores", "comparisons", "predictions", "importance", "summary")},
+        "fig_monitoring": REPORT_PNG(rules.fig_monitoring.output),
+    },
+    "robustness": {  # issue 13: findings against chance (robustness.smk)
+        "significance": str(rules.significance.output.nc),
+        "cells": str(rules.significance.output.cells),
+        "effect": str(rules.significance.output.effect),
+        "study": str(rules.significance.output.study),
+        "study_summary": str(rules.significance.output.study_summary),
+        "chance": [str(p) for p in ROB_CHANCE.values()],
+        "model_table": str(rules.model_significance.output.table),
+        "scan": str(rules.damping_scan.output.nc),
+        "scan_table": str(rules.damping_scan.output.table),
+        "fig_null": str(rules.fig_robustness.output.null_png),
+        "fig_effect": str(rules.fig_robustness.output.eta_png),
+        "fig_scan": [f for f in ROB_SCAN_FIGURES if f.endswith(".png")],
     },
 }
 
 
 # What each notebook's `parameters` cell receives: its input paths (plain strings) and the config sections.
 REPORT_SECTIONS = {k: config[k] for k in ("model", "bearing", "rig", "recurrence", "rqa", "sensitivity", "embedding",
-                                          "preprocessing")}
+                                          "preprocessing", "monitoring", "robustness")}
 REPORT_PARAMETERS = {
     name: {"inputs": {k: ([str(p) for p in v] if isinstance(v, list) else str(v)) for k, v in paths.items()},
            "data_source_expected": DATA_SOURCE, "sections": REPORT_SECTIONS}
@@ -85,6 +109,7 @@ rule report_index:
     input:
         html=expand(f"{REPORT_DIR}/{{notebook}}.html", notebook=REPORT_NOTEBOOKS),
         findings=expand(f"{REPORT_DIR}/{{notebook}}_findings.json", notebook=REPORT_NOTEBOOKS),
+        chance=list(ROB_CHANCE.values()),  # chance levels of every verdict (robustness.smk)
     output:
         report(f"{REPORT_DIR}/index.html", caption="../report/index.rst", category="Report", labels={"page": "index"}),
     params:

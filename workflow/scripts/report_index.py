@@ -1,11 +1,13 @@
-"""Rule report_index: results/report/index.html, linking the three report pages and listing, from their findings
-files, which of the study's findings this run reproduces, which it does not and which it could not assess."""
+"""Rule report_index: results/report/index.html, linking the report pages and listing, from their findings files and
+the chance levels of the robustness stage, which of the study's findings this run reproduces, which it does not,
+which are indistinguishable from chance and which it could not assess."""
 
 import html
 import json
 import os
 from pathlib import Path
 
+from bearingrqa.analysis import load_chance, verdict_record
 from bearingrqa.atomic import write_text
 from bearingrqa.logs import setup_rule_logging
 
@@ -13,8 +15,11 @@ log = setup_rule_logging(snakemake.log[0], "report_index")
 TITLES = {"model": "Model: bifurcation, orbits, RQA against the clearance (Figs 7.2–7.32)",
           "experiment": "Experiment: series, recurrence plots, temperatures, quantifiers (Figs 7.16, 7.33–7.43, "
                         "Tables 4.1, 7.9)",
-          "sensitivity": "Sensitivity of the quantifiers to the clearance (Table 7.10)"}
-COLOURS = {"reproduced": "#1a7f37", "not reproduced": "#cf222e", "not assessed": "#6e7781"}
+          "sensitivity": "Sensitivity of the quantifiers to the clearance (Table 7.10)",
+          "monitoring": "Clearance monitoring: the clearance of unseen bearings from RQA and classical indicators",
+          "robustness": "Robustness: the findings against chance, uncertainty and the damping law (issue 13)"}
+COLOURS = {"reproduced": "#1a7f37", "not reproduced": "#cf222e", "indistinguishable from chance": "#9a6700",
+           "not assessed": "#6e7781"}
 
 out = Path(snakemake.output[0])
 pages = {Path(p).stem: Path(p) for p in snakemake.input.html}
@@ -28,16 +33,30 @@ source = findings.get("experiment", {}).get("data_source", snakemake.params.data
 if statement is None:
     statement = f"<b>DATA SOURCE: {html.escape(str(source))}.</b>"
 
+# Every verdict read against its chance level (robustness stage, issue 13): pages that read their chance file
+# already give the three-way verdict; the others' are read here with the same rule (verdict_record).
+chance = {doc["page"]: doc for doc in (json.loads(Path(p).read_text()) for p in snakemake.input.chance)}
 rows, counts = [], {k: 0 for k in COLOURS}
 for name in snakemake.params.notebooks:
     for f in findings.get(name, {}).get("findings", []):
+        page_verdict = f["verdict"]  # as the page shows it
+        if "chance_level" not in f:  # a page that does not read its chance file: joined here
+            f = {**f, **verdict_record(name, f["finding"], f["verdict"], f["evidence"], f["criterion"],
+                                       chance.get(name, load_chance(None)), f.get("key"))}
         counts[f["verdict"]] += 1
+        note = (f"<br><small>the page, before the chance level: {page_verdict}</small>"
+                if page_verdict != f["verdict"] else "")
         rows.append(
-            f'<tr class="verdict" data-verdict="{f["verdict"]}"><td><a href="{name}.html">{name}</a></td>'
+            f'<tr class="verdict" data-verdict="{f["verdict"]}" data-page-verdict="{page_verdict}">'
+            f'<td><a href="{name}.html">{name}</a></td>'
             f"<td>{html.escape(f['finding'])}</td>"
-            f'<td style="color:{COLOURS[f["verdict"]]};font-weight:bold">VERDICT: {f["verdict"].upper()}</td>'
+            f'<td style="color:{COLOURS[f["verdict"]]};font-weight:bold">VERDICT: {f["verdict"].upper()}{note}</td>'
+            f"<td>{html.escape(f['chance_level'])}</td><td>{html.escape(f['p_or_interval'])}</td>"
             f"<td>{html.escape(f['evidence'])}<br><small><i>Criterion: {html.escape(f['criterion'])}</i></small>"
             "</td></tr>")
+robust = findings.get("robustness", {}).get("summary_lines", [])
+robust_html = ("<h2>Are the findings real? (robustness page)</h2><ul>"
+               + "".join(f"<li>{html.escape(line)}</li>" for line in robust) + "</ul>") if robust else ""
 links = "".join(
     f'<li><a href="{os.path.relpath(pages[n], out.parent)}">{html.escape(TITLES.get(n, n))}</a></li>'
     for n in snakemake.params.notebooks)
@@ -52,9 +71,15 @@ table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:4px 8px;ve
 <p class="data-source">{statement}</p>
 <h2>Report pages</h2><ul>{links}</ul>
 <h2>The study's findings in this run</h2>
-<p>{summary}. Each verdict is computed by its page from the numbers it read, under the criterion given.</p>
-<table><tr><th>page</th><th>finding of the study</th><th>verdict</th><th>evidence</th></tr>
+<p>{summary}. Each verdict is computed by its page from the numbers it read, under the criterion given, and read
+against chance: a finding whose criterion holds is <i>reproduced</i> only if its statistic is beyond its chance level
+(one-sided p &lt; α, the chance level from permutations of the clearance labels or a noise simulation, robustness
+page); otherwise it is <i>indistinguishable from chance</i>. A finding whose criterion fails is
+<i>not reproduced</i>.</p>
+<table><tr><th>page</th><th>finding of the study</th><th>verdict</th><th>chance level</th><th>p / interval</th>
+<th>evidence</th></tr>
 {''.join(rows)}</table>
+{robust_html}
 <p><small>config hash {html.escape(str(config_hash))}; generated by the rule <code>report</code>.</small></p>
 </body></html>
 """

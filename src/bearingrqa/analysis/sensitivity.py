@@ -122,22 +122,73 @@ def vertex(coef: Sequence[float]) -> float:
 
 def is_hit(coef: Sequence[float], normal_range_um: tuple[float, float]) -> bool:
     """Upward parabola (c2 > 0) whose vertex lies in [low, high] (inclusive)."""
-    c2 = float(coef[2])
-    if not (np.isfinite(c2) and c2 > 0.0):
-        return False
-    v = vertex(coef)
+    return bool(hit_mask(np.asarray(coef, dtype=float), normal_range_um))
+
+
+# ---- many fits at once ------------------------------------------------------------------------------------
+
+
+def quadratic_fits(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """:func:`quadratic_fit` of every row at once: x and y broadcast to (..., n points); returns (..., 3)
+    coefficients (c0, c1, c2), x in its own units, NaN where fewer than three distinct finite x remain.
+
+    Closed-form normal equations (Cramer's rule) on x centred and scaled to [−1, 1] per row, so a permutation
+    or bootstrap null of millions of 4- and 6-point fits needs no Python loop.
+    """
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    ok = np.isfinite(x) & np.isfinite(y)
+    lo = np.where(ok, x, np.inf).min(axis=-1, keepdims=True)
+    hi = np.where(ok, x, -np.inf).max(axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore"):
+        centre = np.where(np.isfinite(lo), 0.5 * (lo + hi), 0.0)
+        half = np.where(np.isfinite(lo) & (hi > lo), 0.5 * (hi - lo), 1.0)
+    t = np.where(ok, (x - centre) / half, 0.0)
+    w = ok.astype(float)
+    yw = np.where(ok, y, 0.0)
+    t2 = t * t
+    s0, s1, s2, s3, s4 = (w.sum(-1), (w * t).sum(-1), (w * t2).sum(-1), (w * t2 * t).sum(-1), (w * t2 * t2).sum(-1))
+    b0, b1, b2 = yw.sum(-1), (yw * t).sum(-1), (yw * t2).sum(-1)
+    # adjugate of the symmetric normal matrix [[s0, s1, s2], [s1, s2, s3], [s2, s3, s4]]
+    a00, a01, a02 = s2 * s4 - s3 * s3, s2 * s3 - s1 * s4, s1 * s3 - s2 * s2
+    a11, a12, a22 = s0 * s4 - s2 * s2, s1 * s2 - s0 * s3, s0 * s2 - s1 * s1
+    det = s0 * a00 + s1 * a01 + s2 * a02
+    xs = np.sort(np.where(ok, x, np.nan), axis=-1)
+    distinct = ok.any(axis=-1) + (np.diff(xs, axis=-1) > 0).sum(axis=-1)
+    good = (distinct >= MIN_CLEARANCES) & (det > 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        det = np.where(good, det, np.nan)
+        k0 = (a00 * b0 + a01 * b1 + a02 * b2) / det
+        k1 = (a01 * b0 + a11 * b1 + a12 * b2) / det
+        k2 = (a02 * b0 + a12 * b1 + a22 * b2) / det
+    c, h = centre[..., 0], half[..., 0]
+    return np.stack([k0 - k1 * c / h + k2 * c * c / (h * h), k1 / h - 2.0 * k2 * c / (h * h), k2 / (h * h)],
+                    axis=-1)
+
+
+def hit_mask(coef: np.ndarray, normal_range_um: tuple[float, float]) -> np.ndarray:
+    """:func:`is_hit` of every row of (..., 3) coefficients: c2 > 0 and vertex −c1 / (2 c2) in [low, high]
+    (inclusive, ± BOUND_TOLERANCE_UM); False where not fitted."""
+    c1, c2 = coef[..., 1], coef[..., 2]
     low, high = normal_range_um
-    return bool(low - BOUND_TOLERANCE_UM <= v <= high + BOUND_TOLERANCE_UM)
+    up = np.isfinite(c2) & (c2 > 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        vert = np.where(up, -c1 / (2.0 * np.where(up, c2, 1.0)), np.nan)
+    return up & (vert >= low - BOUND_TOLERANCE_UM) & (vert <= high + BOUND_TOLERANCE_UM)
 
 
 # ---- the whole analysis ----------------------------------------------------------------------------------
 
 
+def window_values(cube: xr.Dataset, quantifiers: Sequence[str]) -> np.ndarray:
+    """The windows' values of ``quantifiers`` as one array (bearing, ric, speed, quantifier, window)."""
+    stack = xr.concat([cube[q] for q in quantifiers], dim=pd.Index(list(quantifiers), name="quantifier"))
+    return stack.transpose("bearing", "ric", "speed", "quantifier", "window").values
+
+
 def window_statistics(cube: xr.Dataset, quantifiers: Sequence[str]) -> xr.Dataset:
     """Mean, sample std (ddof = 1; NaN with < 2 windows) and count of the finite windows, per
     (bearing, ric, speed, quantifier). NaN windows are ignored; a recording without any is NaN."""
-    stack = xr.concat([cube[q] for q in quantifiers], dim=pd.Index(list(quantifiers), name="quantifier"))
-    values = stack.transpose("bearing", "ric", "speed", "quantifier", "window").values
+    values = window_values(cube, quantifiers)
     finite = np.isfinite(values)
     count = finite.sum(axis=-1)
     total = np.where(finite, values, 0.0).sum(axis=-1)
@@ -184,6 +235,11 @@ def _clearance_x(cube: xr.Dataset) -> tuple[np.ndarray, list[str]]:
     return x, notes
 
 
+def clearance_x(cube: xr.Dataset) -> np.ndarray:
+    """x (µm) of every (bearing, ric, speed) per basis (mounted, operating): (bearing, ric, speed, basis)."""
+    return _clearance_x(cube)[0]
+
+
 def analyse(cube: xr.Dataset, settings: SensitivitySettings,
             quantifiers: Sequence[str] = TABLE_QUANTIFIERS) -> xr.Dataset:
     """The sensitivity analysis of an experiment cube (dims bearing, ric, speed, window; SPEC §10).
@@ -216,20 +272,16 @@ def analyse(cube: xr.Dataset, settings: SensitivitySettings,
     if reason is None:
         for f, fit in enumerate(fits):
             sl = fit_positions[fit]
-            for b in range(nb):
-                for s in range(ns):
-                    for k in range(nbasis):
-                        xs = x[b, sl, s, k]
-                        for q in range(nq):
-                            ys = means[b, sl, s, q]
-                            n_points[b, s, q, f, k] = int((np.isfinite(xs) & np.isfinite(ys)).sum())
-                            coef[b, s, q, f, k] = quadratic_fit(xs, ys)
+            xs = np.moveaxis(x[:, sl], 1, -1)[:, :, None, :, :]      # bearing, speed, 1, basis, point
+            ys = np.moveaxis(means[:, sl], 1, -1)[:, :, :, None, :]  # bearing, speed, quantifier, 1, point
+            n_points[:, :, :, f] = (np.isfinite(xs) & np.isfinite(ys)).sum(axis=-1)
+            coef[:, :, :, f] = quadratic_fits(xs, ys)
     c2 = coef[..., 2]
     fitted = np.isfinite(c2)
     with np.errstate(invalid="ignore", divide="ignore"):
         vert = np.where(fitted & (c2 != 0), -coef[..., 1] / (2.0 * c2), np.nan)
     low, high = settings.normal_range_um
-    hit_bool = fitted & (c2 > 0) & (vert >= low - BOUND_TOLERANCE_UM) & (vert <= high + BOUND_TOLERANCE_UM)
+    hit_bool = hit_mask(coef, settings.normal_range_um)
     hit = np.where(fitted, hit_bool.astype(float), np.nan)
     n_fitted = fitted.sum(axis=0)
     n_hits = hit_bool.sum(axis=0)

@@ -1,7 +1,9 @@
 """Figures of the study (SPEC §12), one module per family, one style for all.
 
 Modules: ``style`` (style, titles, saving), ``model`` (Figs 7.2–7.14), ``recurrence`` (recurrence-plot
-panels), ``experiment`` (Figs 7.16–7.38, Table 4.1), ``sensitivity`` (Figs 7.39–7.43).
+panels), ``experiment`` (Figs 7.16–7.38, Table 4.1), ``sensitivity`` (Figs 7.39–7.43), ``robustness`` (findings against
+chance: null distributions, effect sizes, damping-law phase diagrams), ``monitoring`` (clearance monitoring: predicted
+vs true, confusion matrices, importance, amplitude).
 """
 
 from bearingrqa._faces import lazy_exports
@@ -19,4 +21,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "recurrence_of_window", "temperature_figure",
     ),
     "sensitivity": ("STUDY_FIGURES", "figure_case", "quantifier_fit_figure",),
+    "monitoring": (
+        "amplitude_figure", "confusion_figure", "importance_figure", "not_assessed_figure", "predicted_vs_true_figure",
+    ),
+    "robustness": ("FIGURE_STEMS", "damping_phase_figure", "effect_size_figure", "sensitivity_null_figure",),
 })

@@ -1,0 +1,273 @@
+"""Damping-law scan (issue 13): which damping laws give the study's bifurcation reading?
+
+The damping is the model's one assumption without numbers (SPEC §2: c = c0 (1 − k_ric RIC/ric_ref)
+(1 + k_f (f_s − f_ref)/f_span), default c0 = 300 N·s/m, k_ric = 0.5). Each point of a grid over c0 and k_ric (and,
+optionally, the vertical load F_y and a factor on both waviness amplitudes) is a model sweep over RIC at the scan's
+speeds, run through the model's own preprocessing and RQA, and scored by the three statistics of the model page's
+verdicts (:mod:`bearingrqa.analysis.model_verdicts`) with their permutation chance levels. The scan's clearances
+are taken evenly from the model sweep's own grid (``ric_points`` at most), so its default point repeats cases of
+the main sweep; each speed records at least enough revolutions for one analysis window.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from bearingrqa.analysis.model_verdicts import MODEL_STATISTICS, criterion_met, model_null, model_shares
+from bearingrqa.analysis.significance import three_way_verdict
+
+SCAN_AXES = ("c0_Ns_per_m", "k_ric", "force_y_N", "waviness_scale")
+SCAN_AXIS_UNITS = {"c0_Ns_per_m": "N s/m", "k_ric": "1", "force_y_N": "N", "waviness_scale": "1"}
+SCAN_AXIS_LABELS = {"c0_Ns_per_m": "damping c0 (N·s/m)", "k_ric": "clearance slope k_ric (1)",
+               "force_y_N": "vertical load F_y (N)", "waviness_scale": "waviness amplitude factor (1)"}
+MIN_SCAN_CLEARANCES = 3
+#: Samples for the embedding step in fixed mode: it returns the configured τ, m whatever this is (the FNN curve it
+#: also computes for the reports is not used by the scan), so the scan keeps it short.
+FIXED_MODE_HEAD_SAMPLES = 500
+
+
+def _config_error(message: str):
+    from bearingrqa.config import ConfigError
+
+    return ConfigError(message)
+
+
+@dataclass(frozen=True)
+class DampingScanSettings:
+    """Config section ``robustness.damping_scan`` resolved against the model config."""
+
+    c0_Ns_per_m: tuple[float, ...]
+    k_ric: tuple[float, ...]
+    force_y_N: tuple[float, ...]
+    waviness_scale: tuple[float, ...]
+    speeds_hz: tuple[float, ...]
+    ric_um: tuple[float, ...]
+    revolutions: int
+    permutations: int
+    jobs: int
+    alpha: float = 0.05
+
+    @classmethod
+    def from_config(cls, config: dict[str, Any]) -> DampingScanSettings:
+        """Empty ``force_y_N`` / ``waviness_scale`` / ``speeds_hz`` = the model's own value(s); ``revolutions``
+        null = ``model.integration.revolutions``. Every damping law of the grid must stay ≥ 0 N·s/m."""
+        from bearingrqa.model import damping_coefficient, ric_values_um
+
+        sec = config["robustness"]["damping_scan"]
+        model = config["model"]
+        axes = {
+            "c0_Ns_per_m": tuple(float(v) for v in sec["c0_Ns_per_m"]),
+            "k_ric": tuple(float(v) for v in sec["k_ric"]),
+            "force_y_N": tuple(float(v) for v in sec["force_y_N"]) or (float(model["force_y_N"]),),
+            "waviness_scale": tuple(float(v) for v in sec["waviness_scale"]) or (1.0,),
+        }
+        for name, values in axes.items():
+            if not values:
+                raise _config_error(f"config key 'robustness.damping_scan.{name}' must list at least one value")
+            if len(set(values)) != len(values):
+                raise _config_error(f"config key 'robustness.damping_scan.{name}' = {list(values)} has duplicates")
+        speeds = tuple(float(v) for v in sec["speeds_hz"]) or tuple(float(v) for v in model["sweep"]["speeds_hz"])
+        sweep = ric_values_um(model["sweep"])
+        n_max = int(sec["ric_points"])
+        if n_max < MIN_SCAN_CLEARANCES:
+            raise _config_error(f"config key 'robustness.damping_scan.ric_points' = {n_max} must be ≥ "
+                                f"{MIN_SCAN_CLEARANCES}")
+        stride = max(1, math.ceil(sweep.size / n_max))
+        rics = tuple(float(r) for r in sweep[::stride])
+        revs = sec.get("revolutions")
+        revs = int(model["integration"]["revolutions"] if revs is None else revs)
+        for c0, k in itertools.product(axes["c0_Ns_per_m"], axes["k_ric"]):
+            law = dict(model["damping"], c0_Ns_per_m=c0, k_ric=k)
+            for ric, speed in itertools.product((min(rics), max(rics)), speeds):
+                try:
+                    damping_coefficient(law, ric, speed)
+                except ValueError as err:
+                    raise _config_error(f"config key 'robustness.damping_scan.k_ric' = {k} with c0 = {c0:g} N·s/m: "
+                                        f"{err}") from None
+        return cls(**axes, speeds_hz=speeds, ric_um=rics, revolutions=revs,
+                   permutations=int(sec["permutations"]), jobs=int(sec["jobs"]),
+                   alpha=float(config["robustness"]["alpha"]))
+
+    def grid(self) -> pd.DataFrame:
+        """One row per scan point (index ``point``), columns :data:`SCAN_AXES`."""
+        rows = list(itertools.product(*(getattr(self, a) for a in SCAN_AXES)))
+        return pd.DataFrame(rows, columns=list(SCAN_AXES)).rename_axis("point")
+
+    def part(self, k: int) -> pd.DataFrame:
+        """The points of job ``k`` of ``jobs`` (round robin, so every job gets small and large damping)."""
+        grid = self.grid()
+        return grid.iloc[k::self.jobs]
+
+    def n_parts(self) -> int:
+        return min(self.jobs, len(self.grid()))
+
+
+def point_config(config: dict[str, Any], point: dict[str, float], revolutions: int) -> dict[str, Any]:
+    """A copy of ``config`` with the point's damping c0 and k_ric, load F_y, waviness amplitudes × factor and the
+    scan's revolutions."""
+    cfg = copy.deepcopy(config)
+    model = cfg["model"]
+    model["damping"].update(c0_Ns_per_m=float(point["c0_Ns_per_m"]), k_ric=float(point["k_ric"]))
+    model["force_y_N"] = float(point["force_y_N"])
+    for key in ("inner_amplitude_um", "outer_amplitude_um"):
+        model["waviness"][key] = float(model["waviness"][key]) * float(point["waviness_scale"])
+    model["integration"]["revolutions"] = int(revolutions)
+    return cfg
+
+
+def revolutions_for(config: dict[str, Any], speed_hz: float, revolutions: int) -> int:
+    """At least ``revolutions``, and enough for one analysis window of ``preprocessing.window_samples``."""
+    rate = float(config["model"]["integration"]["sensor_rate_hz"])
+    need = math.ceil(int(config["preprocessing"]["window_samples"]) * speed_hz / rate - 1e-9)
+    return max(int(revolutions), need)
+
+
+def simulate_point(config: dict[str, Any], point: dict[str, float], settings: DampingScanSettings
+                   ) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Spread of the Poincaré points of ÿ (speed, ric; m/s²) and the window means of the model quantifiers
+    (quantifier, speed, ric) of one scan point, through :func:`simulate_sweep`, :func:`model_windows` and
+    :func:`model_rqa` exactly as the main model branch."""
+    from bearingrqa.analysis.model_verdicts import MINIMA_QUANTIFIERS, poincare_spread
+    from bearingrqa.experiment import Preprocessing, model_rqa, model_windows
+    from bearingrqa.model import simulate_sweep
+    from bearingrqa.rqa import EmbeddingSettings, RQASettings
+
+    spreads, means = [], []
+    quants: list[str] = []
+    for speed in settings.speeds_hz:
+        cfg = point_config(config, point, revolutions_for(config, speed, settings.revolutions))
+        sim = simulate_sweep(cfg, speed, settings.ric_um)
+        spreads.append(poincare_spread(sim["poincare_ay"].values))
+        embedding = EmbeddingSettings.from_config(cfg, "model")
+        head = int(cfg["embedding"]["estimate_max_samples"])
+        if embedding.mode == "fixed":  # τ, m are the configured ones: only the FNN diagnostic curve needs samples
+            head = min(head, FIXED_MODE_HEAD_SAMPLES)
+        windows = model_windows(sim, Preprocessing.from_config(cfg), embedding, head)
+        rqa = model_rqa(windows, RQASettings.from_config(cfg))
+        quants = [q for q in MINIMA_QUANTIFIERS if q in rqa]
+        means.append(np.stack([rqa[q].mean("window", skipna=True).sel(speed=speed).values for q in quants]))
+    return np.stack(spreads), np.stack(means, axis=1), quants
+
+
+def score_point(ric_um: np.ndarray, spread: np.ndarray, means: np.ndarray, n_perm: int, rng: np.random.Generator,
+                alpha: float) -> dict[str, Any]:
+    """The three statistics of a point with their chance levels, criteria and three-way verdicts."""
+    observed = model_shares(ric_um, spread, means)
+    nulls = model_null(ric_um, spread, means, n_perm, rng)
+    out: dict[str, Any] = {"ratio": observed["ratio"], "step_um": observed["step_um"]}
+    for key in MODEL_STATISTICS:
+        share = float(observed[key])
+        met = bool(criterion_met(key, share)) if np.isfinite(share) else None
+        null = nulls.get(key)
+        p = null.p_value if null is not None else np.nan
+        verdict = "not assessed" if met is None else ("reproduced" if met else "not reproduced")
+        out[key] = {"share": share, "criterion_met": met, "p_value": p,
+                    "null_mean": null.null_mean if null is not None else np.nan,
+                    "chance_pass": null.chance_pass if null is not None else np.nan,
+                    "verdict": three_way_verdict(verdict, p, alpha)}
+    return out
+
+
+def scan(config: dict[str, Any], points: pd.DataFrame, settings: DampingScanSettings,
+         rng: Callable[[int], np.random.Generator],
+         progress: Callable[[int, dict[str, float], float], None] | None = None) -> xr.Dataset:
+    """Simulate and score every point of ``points`` (rows of :meth:`DampingScanSettings.grid`); dims ``point`` and
+    ``speed``. ``rng(point)`` gives each point's generator of its permutations; ``progress(point, values,
+    seconds)`` is called after each point."""
+    rics = np.asarray(settings.ric_um, dtype=float)
+    records = []
+    for idx, row in points.iterrows():
+        t0 = time.perf_counter()
+        point = row.to_dict()
+        spread, means, _ = simulate_point(config, point, settings)
+        records.append((idx, score_point(rics, spread, means, settings.permutations, rng(int(idx)), settings.alpha)))
+        if progress is not None:
+            progress(int(idx), point, time.perf_counter() - t0)
+    return scan_dataset(points, records, settings)
+
+
+def scan_dataset(points: pd.DataFrame, records: Sequence[tuple[int, dict[str, Any]]],
+                 settings: DampingScanSettings) -> xr.Dataset:
+    """The scored points as a dataset: per point the axes' values, per (point, statistic) the share, p, null mean,
+    chance of the criterion, criterion and verdict, per (point, speed) the spread ratio and the step (µm)."""
+    idx = [i for i, _ in records]
+    keys = list(MODEL_STATISTICS)
+
+    def field(name):
+        return np.array([[rec[k][name] for k in keys] for _, rec in records], dtype=object if name == "verdict"
+                        else float)
+
+    met = np.array([[np.nan if rec[k]["criterion_met"] is None else float(rec[k]["criterion_met"]) for k in keys]
+                    for _, rec in records])
+    ds = xr.Dataset(
+        {
+            "share": (("point", "statistic"), field("share"), {"units": "1", "long_name": "the verdict's statistic"}),
+            "p_value": (("point", "statistic"), field("p_value"),
+                        {"units": "1", "long_name": "one-sided permutation p along the clearance axis"}),
+            "null_mean": (("point", "statistic"), field("null_mean"), {"units": "1", "long_name": "null mean share"}),
+            "chance_pass": (("point", "statistic"), field("chance_pass"),
+                            {"units": "1", "long_name": "share of null draws meeting the criterion"}),
+            "criterion_met": (("point", "statistic"), met, {"units": "1", "long_name": "1 met, 0 not, NaN n/a"}),
+            "verdict": (("point", "statistic"), field("verdict").astype(str)),
+            "spread_ratio": (("point", "speed"), np.array([rec["ratio"] for _, rec in records], dtype=float),
+                             {"units": "1", "long_name": "median spread RIC ≥ 30 µm / median spread 5–30 µm"}),
+            "step_um": (("point", "speed"), np.array([rec["step_um"] for _, rec in records], dtype=float),
+                        {"units": "µm", "long_name": "single-step location of the spread"}),
+        },
+        coords={"point": idx, "statistic": keys, "speed": ("speed", list(settings.speeds_hz), {"units": "Hz"}),
+                **{a: ("point", points.loc[idx, a].to_numpy(float), {"units": SCAN_AXIS_UNITS[a]}) for a in SCAN_AXES}},
+    )
+    ds.attrs.update({
+        "ric_um": " ".join(f"{r:g}" for r in settings.ric_um), "revolutions_min": settings.revolutions,
+        "permutations": settings.permutations, "alpha": settings.alpha,
+        "statistics": "; ".join(f"{k}: {s} — {c}" for k, (s, c) in MODEL_STATISTICS.items()),
+    })
+    return ds
+
+
+def gather(parts: Sequence[xr.Dataset]) -> xr.Dataset:
+    """The scan's parts as one dataset, points in grid order, with ``all_three`` (every criterion met) and
+    ``all_three_beyond_chance`` (every verdict 'reproduced')."""
+    ds = xr.concat(list(parts), dim="point", data_vars="minimal", coords="different", compat="equals",
+                   combine_attrs="override").sortby("point")
+    for var in ds.variables.values():  # the first part's string width would truncate the others' verdicts
+        var.encoding = {}
+    met = ds["criterion_met"].fillna(0).astype(bool).all("statistic")
+    ds["all_three"] = met.astype(int).assign_attrs(units="1", long_name="all three criteria met")
+    ds["all_three_beyond_chance"] = (ds["verdict"] == "reproduced").all("statistic").astype(int).assign_attrs(
+        units="1", long_name="all three verdicts 'reproduced' (criterion met, p < alpha)")
+    return ds
+
+
+def scan_table(ds: xr.Dataset) -> pd.DataFrame:
+    """The table behind the phase diagrams: one row per point (axes, then share / p / verdict per statistic)."""
+    df = pd.DataFrame({a: ds[a].values for a in SCAN_AXES}, index=pd.Index(ds["point"].values, name="point"))
+    for key in ds["statistic"].values:
+        sel = ds.sel(statistic=key)
+        df[f"{key}_share"] = sel["share"].values
+        df[f"{key}_p"] = sel["p_value"].values
+        df[f"{key}_chance_pass"] = sel["chance_pass"].values
+        df[f"{key}_verdict"] = sel["verdict"].values
+    df["all_three"] = ds["all_three"].values
+    df["all_three_beyond_chance"] = ds["all_three_beyond_chance"].values
+    return df
+
+
+def region_text(ds: xr.Dataset, beyond_chance: bool = False) -> str:
+    """The scan points where all three model verdicts hold, in words (or 'none of the N points')."""
+    flag = ds["all_three_beyond_chance" if beyond_chance else "all_three"].values.astype(bool)
+    if not flag.any():
+        return f"none of the {flag.size} points"
+    axes = [a for a in SCAN_AXES if np.unique(ds[a].values).size > 1 or a in SCAN_AXES[:2]]
+    pts = [", ".join(f"{a}={ds[a].values[i]:g}" for a in axes) for i in np.flatnonzero(flag)]
+    return f"{flag.sum()} of {flag.size} points: " + "; ".join(pts)

@@ -1,0 +1,172 @@
+# Robustness stage (SPEC §13, issue 13): are the study's findings real? After the sensitivity analysis:
+#   significance        permutation nulls, noise chance levels, bootstrap intervals and clearance effect sizes of
+#                       the Table 7.10 analogues; the study's printed Table 7.10 against its design's chance; the
+#                       chance levels of the experiment and sensitivity pages' verdicts
+#   model_significance  chance levels of the model page's three verdicts (permutation along the clearance axis)
+#   damping_scan_part   the damping-law scan, `robustness.damping_scan.jobs` jobs; damping_scan gathers it into
+#                       the table and the phase diagrams
+#   fig_robustness      the null and effect-size figures
+# Target: `snakemake -j2 robustness`. Needs ENV (common.smk). Fewer than 3 clearances or 2 bearings: the files
+# are written and say "not assessed" and why.
+
+from bearingrqa.analysis import DampingScanSettings, RobustnessSettings
+from bearingrqa.config import ConfigError
+from bearingrqa.plots import FIGURE_STEMS as ROB_SCAN_STEMS
+
+ROB_DIR = "results/robustness"
+try:  # cross-key checks of the section (the schema checked each key): stop before any job, naming the key
+    RobustnessSettings.from_config(config)
+    ROB_SCAN = DampingScanSettings.from_config(config)
+except ConfigError as err:
+    raise WorkflowError(str(err)) from None
+ROB_SCAN_PARTS = list(range(ROB_SCAN.n_parts()))
+ROB_SCAN_FIGURES = [f"results/figures/{stem}.{ext}" for stem in ROB_SCAN_STEMS.values() for ext in ("png", "pdf")]
+ROB_CHANCE = {page: f"{ROB_DIR}/chance_{page}.json" for page in ("model", "experiment", "sensitivity")}
+# seconds of one scan point: ~0.3 s per (RIC, speed) case at 100 revolutions, x3 margin
+ROB_POINT_S = 0.9 * len(ROB_SCAN.ric_um) * len(ROB_SCAN.speeds_hz) * max(1.0, ROB_SCAN.revolutions / 100)
+
+
+rule significance:
+    input:
+        cube="results/rqa/experiment.nc",
+        vertices="results/sensitivity/vertices.nc",
+    output:
+        nc=f"{ROB_DIR}/sensitivity_significance.nc",
+        cells=report("results/tables/robustness_sensitivity_cells.csv", caption="../report/robustness_tables.rst",
+                     category="Robustness", subcategory="Chance levels"),
+        cells_md="results/tables/robustness_sensitivity_cells.md",
+        effect=report("results/tables/robustness_effect_size.csv", caption="../report/robustness_tables.rst",
+                      category="Robustness", subcategory="Chance levels"),
+        effect_md="results/tables/robustness_effect_size.md",
+        study=report("results/tables/robustness_study_table7_10.csv", caption="../report/robustness_tables.rst",
+                     category="Robustness", subcategory="Chance levels"),
+        study_md="results/tables/robustness_study_table7_10.md",
+        study_summary=f"{ROB_DIR}/study_table7_10.json",
+        chance_sensitivity=ROB_CHANCE["sensitivity"],
+        chance_experiment=ROB_CHANCE["experiment"],
+    params:
+        sensitivity=config["sensitivity"],
+        clearance_classes=config["bearing"]["clearance_classes_um"],
+        robustness={k: v for k, v in config["robustness"].items() if k != "damping_scan"},
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    benchmark:
+        "results/benchmarks/significance.tsv"
+    log:
+        "logs/robustness/significance.log",
+    conda:
+        ENV
+    script:
+        "../scripts/robustness_significance.py"
+
+
+rule model_significance:
+    input:
+        bifurcation="results/model/bifurcation.nc",
+        model_cube="results/rqa/model.nc",
+    output:
+        chance=ROB_CHANCE["model"],
+        table=report("results/tables/robustness_model_verdicts.csv", caption="../report/robustness_tables.rst",
+                     category="Robustness", subcategory="Chance levels"),
+        md="results/tables/robustness_model_verdicts.md",
+    params:
+        robustness={k: v for k, v in config["robustness"].items() if k != "damping_scan"},
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/model_significance.tsv"
+    log:
+        "logs/robustness/model_significance.log",
+    conda:
+        ENV
+    script:
+        "../scripts/robustness_model.py"
+
+
+rule damping_scan_part:
+    output:
+        f"{ROB_DIR}/damping_scan/part{{part}}.nc",
+    wildcard_constraints:
+        part="[0-9]+",
+    params:  # everything a point's sweep reads: a change reruns the scan
+        model=config["model"],
+        bearing=config["bearing"],
+        preprocessing=config["preprocessing"],
+        embedding=config["embedding"],
+        recurrence=config["recurrence"],
+        rqa=config["rqa"],
+        scan=config["robustness"]["damping_scan"],
+        seed=config["seed"] if config["robustness"]["seed"] is None else config["robustness"]["seed"],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=lambda wc: 5 + int(ROB_POINT_S * len(ROB_SCAN.part(int(wc.part))) / 60),
+    benchmark:
+        "results/benchmarks/damping_scan/part{part}.tsv"
+    log:
+        "logs/robustness/damping_scan_part{part}.log",
+    conda:
+        ENV
+    script:
+        "../scripts/damping_scan_part.py"
+
+
+rule damping_scan:
+    input:
+        expand(f"{ROB_DIR}/damping_scan/part{{part}}.nc", part=ROB_SCAN_PARTS),
+    output:
+        nc=f"{ROB_DIR}/damping_scan.nc",
+        table=report("results/tables/robustness_damping_scan.csv", caption="../report/robustness_scan.rst",
+                     category="Robustness", subcategory="Damping-law scan"),
+        md="results/tables/robustness_damping_scan.md",
+        figures=[report(f, caption="../report/robustness_scan.rst", category="Robustness",
+                        subcategory="Damping-law scan") if f.endswith(".png") else f for f in ROB_SCAN_FIGURES],
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/damping_scan.tsv"
+    log:
+        "logs/robustness/damping_scan.log",
+    conda:
+        ENV
+    script:
+        "../scripts/damping_scan.py"
+
+
+rule fig_robustness:
+    input:
+        nc=rules.significance.output.nc,
+        study_summary=rules.significance.output.study_summary,
+    output:
+        null_png=report("results/figures/robustness_sensitivity_null.png", caption="../report/robustness_figures.rst",
+                        category="Robustness", subcategory="Chance levels"),
+        null_pdf="results/figures/robustness_sensitivity_null.pdf",
+        eta_png=report("results/figures/robustness_effect_size.png", caption="../report/robustness_figures.rst",
+                       category="Robustness", subcategory="Chance levels"),
+        eta_pdf="results/figures/robustness_effect_size.pdf",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_robustness.tsv"
+    log:
+        "logs/robustness/fig_robustness.log",
+    conda:
+        ENV
+    script:
+        "../scripts/robustness_figures.py"
+
+
+rule robustness:
+    input:
+        rules.significance.output,
+        rules.model_significance.output,
+        rules.damping_scan.output,
+        rules.fig_robustness.output,
