@@ -25,4 +25,5 @@ dependencies:
       - tabulate==0.10.0
       - jinja2==3.1.6
       - pytest==9.2.0
+      - pytest-xdist==3.8.0
       - ruff==0.17.5
