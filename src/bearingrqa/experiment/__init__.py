@@ -5,7 +5,8 @@ per-recording pipeline from a CSV to windows and RQA files.
 Modules: ``recordings`` (schema, manifest, chunked reading), ``rig`` (virtual test rig, generated data),
 ``thermal`` (thermistor divider, operating clearance), ``signal`` (preprocessing chain), ``streaming``
 (the same chain block by block), ``pipeline`` (recording → windows → RQA files),
-``batching`` (recordings packed into jobs).
+``validation`` (schema checks and summary of a recording in one pass), ``batching`` (recordings packed
+into jobs).
 """
 
 from bearingrqa._faces import lazy_exports
@@ -27,9 +28,10 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "resample_ratio", "resampled_length", "windows", "zscore",
     ),
     "streaming": ("PolyphaseResampler", "StreamConditioner", "condition_windows", "settle_samples",),
+    "validation": ("recording_summary",),
     "batching": ("BATCH_MODES", "batch_ids", "batches", "read_summaries", "recording_file",),
     "pipeline": (
-        "model_rqa", "model_windows", "prepare_recording", "prepare_windows", "recording_head", "recording_summary",
+        "model_rqa", "model_windows", "prepare_recording", "prepare_windows", "recording_head",
         "rqa_dataset", "rqa_windows_file",
     ),
 })

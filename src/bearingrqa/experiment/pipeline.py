@@ -12,10 +12,9 @@ import numpy as np
 import xarray as xr
 
 from bearingrqa.cube import RowWriter, iter_row_blocks
-from bearingrqa.experiment.recordings import CHUNK_ROWS, Chunk, RecordingError, iter_recording, scan_recording
-from bearingrqa.experiment.signal import Preprocessing, n_windows, resampled_length
+from bearingrqa.experiment.recordings import CHUNK_ROWS, RecordingError, iter_recording
+from bearingrqa.experiment.signal import Preprocessing
 from bearingrqa.experiment.streaming import StreamConditioner, condition_windows
-from bearingrqa.experiment.thermal import RingTemperatureMeans, Thermistor, operating_clearance
 from bearingrqa.rqa import (
     OUTPUTS,
     EmbeddingResult,
@@ -85,32 +84,6 @@ def recording_head(path: str | Path, fs_hz: float, settings: Preprocessing, n_sa
         conditioner.feed(chunk.columns["acc_vertical"])
     conditioner.finish()
     return conditioner.head()
-
-
-def recording_summary(
-    path: str | Path, fs_hz: float, settings: Preprocessing, thermal_cfg: dict[str, Any], pitch_diameter_mm: float,
-    mounted_ric_um: float, chunk_rows: int = CHUNK_ROWS,
-) -> dict[str, Any]:
-    """Validate one recording in a single streamed pass (:func:`scan_recording`) and summarise it: samples,
-    duration, columns present, windows it will give, and its thermal state (ΔT, ΔRIC, operating RIC)."""
-    temperatures = RingTemperatureMeans(Thermistor.from_config(thermal_cfg))
-
-    def reduce(chunk: Chunk) -> None:
-        if "v_ir" in chunk.columns and "v_or" in chunk.columns:
-            temperatures.add(chunk.columns["v_ir"], chunk.columns["v_or"])
-
-    info = scan_recording(path, fs_hz, min_samples=settings.window_samples,
-                          analysis_rate_hz=settings.analysis_rate_hz, supply_voltage_v=thermal_cfg["supply_voltage_V"],
-                          on_chunk=reduce, chunk_rows=chunk_rows)
-    n_analysis = resampled_length(info.n_samples, fs_hz, settings.analysis_rate_hz)
-    clearance = operating_clearance(mounted_ric_um, temperatures.delta_t_c if info.has_temperatures else None,
-                                    thermal_cfg, pitch_diameter_mm)
-    return {
-        "n_samples": info.n_samples, "duration_s": info.duration_s, "measured_fs_hz": info.measured_fs_hz,
-        "has_horizontal": "acc_horizontal" in info.columns, "has_temperatures": info.has_temperatures,
-        "n_windows": n_windows(n_analysis, settings.window_samples, settings.window_step_samples),
-        **clearance,
-    }
 
 
 def windows_metadata(n_windows: int, result: EmbeddingResult, settings: Preprocessing,
