@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bearingrqa.experiment import RecordingError, read_manifest, read_recording
+from bearingrqa.experiment import RecordingError, manifest_row, read_manifest, read_recording
 
 FS = 1562.5
 
@@ -213,3 +213,14 @@ def test_a_comma_file_missing_a_column_gets_no_delimiter_hint(tmp_path):
     with pytest.raises(RecordingError) as err:
         read_recording(path, FS)
     assert "header as read: 'time_s,acc'" in str(err.value) and "delimiter" not in str(err.value)
+
+
+def test_manifest_row_from_the_path_or_from_a_manifest_read_once(tmp_path):
+    write_recording(tmp_path / "r1.csv")
+    write_recording(tmp_path / "r2.csv")
+    path = write_manifest(tmp_path, [["B01", 8, 30, "r1.csv"], ["B01", 16, 30, "r2.csv"]])
+    frame = read_manifest(path)
+    assert manifest_row(frame, "B01", 16, 30) == manifest_row(path, "B01", 16.0, 30.0)
+    assert manifest_row(frame, "B01", 16, 30)["path"].endswith("r2.csv")
+    with pytest.raises(RecordingError, match=r"manifest\.csv: no row for bearing B01, ric_um 25, speed_hz 30"):
+        manifest_row(frame, "B01", 25, 30)

@@ -2,7 +2,7 @@
 and its thermal state. Writes {recording id: summary}."""
 
 from bearingrqa.atomic import write_json
-from bearingrqa.experiment import TRUTH_PREFIX, Preprocessing, manifest_row, recording_summary
+from bearingrqa.experiment import TRUTH_PREFIX, Preprocessing, manifest_row, read_manifest, recording_summary
 from bearingrqa.logs import setup_rule_logging
 
 log = setup_rule_logging(snakemake.log[0], "validate")
@@ -10,11 +10,13 @@ settings = Preprocessing(analysis_rate_hz=snakemake.params.analysis_rate_hz, win
                          window_step_samples=snakemake.params.window_step)
 summaries = {}
 batch = dict(snakemake.params.meta)
+# virtual rig: the manifest rows give the measured mounted clearance (the manifest is read and checked once)
+rig_manifest = read_manifest(snakemake.input.manifest) if "manifest" in snakemake.input.keys() else None
 for k, (path, (rec, meta)) in enumerate(zip(snakemake.input.recordings, batch.items(), strict=True), 1):
     meta = dict(meta)
-    if "manifest" in snakemake.input.keys():  # virtual rig: the manifest row gives the measured mounted clearance
-        row = manifest_row(snakemake.input.manifest, meta["bearing"], meta["ric_um"], meta["speed_hz"])
-        meta.update({k: v for k, v in row.items() if k not in ("path",) and not k.startswith(TRUTH_PREFIX)})
+    if rig_manifest is not None:
+        row = manifest_row(rig_manifest, meta["bearing"], meta["ric_um"], meta["speed_hz"])
+        meta.update({key: v for key, v in row.items() if key != "path" and not key.startswith(TRUTH_PREFIX)})
     summary = {**meta, **recording_summary(path, meta["fs_hz"], settings, snakemake.params.thermal,
                                            snakemake.config["bearing"]["pitch_diameter_mm"], meta["mounted_ric_um"])}
     summaries[rec] = summary

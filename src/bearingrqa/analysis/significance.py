@@ -809,16 +809,17 @@ def chance_text(entry: dict[str, Any] | None) -> tuple[str, str]:
         return entry["status"], "—"
     unit = entry.get("unit", "1")
     parts, pi = [], []
-    if entry.get("null_mean") is not None and unit == "%":
-        band = (f" (95 % band {entry['null_low']:.1f}–{entry['null_high']:.1f} %)"
+    if entry.get("null_mean") is not None and unit in ("%", "share"):
+        scale, digits = (1, 1) if unit == "%" else (100, 0)  # a share is shown as a whole percentage
+
+        def pct(value: float) -> str:
+            return f"{scale * value:.{digits}f}"
+
+        band = (f" (95 % band {pct(entry['null_low'])}–{pct(entry['null_high'])} %)"
                 if entry.get("null_low") is not None else "")
-        parts.append(f"null mean {entry['null_mean']:.1f} %{band}")
-        if entry.get("noise_chance") is not None:
+        parts.append(f"null mean {pct(entry['null_mean'])} %{band}")
+        if unit == "%" and entry.get("noise_chance") is not None:
             parts.append(f"noise chance {entry['noise_chance']:.1f} %")
-    elif entry.get("null_mean") is not None and unit == "share":
-        band = (f" (95 % band {100 * entry['null_low']:.0f}–{100 * entry['null_high']:.0f} %)"
-                if entry.get("null_low") is not None else "")
-        parts.append(f"null mean {100 * entry['null_mean']:.0f} %{band}")
     if entry.get("chance_pass") is not None:
         parts.append(f"criterion met by chance {100 * entry['chance_pass']:.1f} %")
     if not parts:

@@ -154,12 +154,16 @@ def read_manifest(path: str | Path, default_fs_hz: float = 1562.5) -> pd.DataFra
     if absent:
         raise RecordingError(path, f"listed file {frame['path'].iloc[absent[0]]} does not exist", "path",
                              absent[0] + 2)
-    return frame.reset_index(drop=True)
+    frame = frame.reset_index(drop=True)
+    frame.attrs["path"] = str(path)  # for errors about its rows (manifest_row)
+    return frame
 
 
-def manifest_row(path: str | Path, bearing: str, ric_um: float, speed_hz: float) -> dict:
-    """The manifest row of one recording (checked manifest), as a dict."""
-    frame = read_manifest(path)
+def manifest_row(manifest: str | Path | pd.DataFrame, bearing: str, ric_um: float, speed_hz: float) -> dict:
+    """The manifest row of one recording, as a dict; ``manifest`` is the manifest's path (read and checked here)
+    or a table :func:`read_manifest` returned (read once for many rows)."""
+    frame = manifest if isinstance(manifest, pd.DataFrame) else read_manifest(manifest)
+    path = frame.attrs.get("path", manifest if not isinstance(manifest, pd.DataFrame) else "manifest")
     hit = frame[(frame["bearing"] == bearing) & (frame["ric_um"] == float(ric_um))
                 & (frame["speed_hz"] == float(speed_hz))]
     if len(hit) != 1:
