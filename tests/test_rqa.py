@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from bearingrqa.rqa import (
+    NORMS,
     OUTPUTS,
     QUANTIFIERS,
     RQASettings,
@@ -136,7 +137,8 @@ def oracle_rqa(R: np.ndarray, w: int = 1, l_min: int = 2, v_min: int = 2, entr: 
         res["RPDE"] = math.nan
 
     Ai = A.astype(np.int64)
-    a3 = np.diag(Ai @ Ai @ Ai)
+    Af = A.astype(float)  # BLAS; exact, every count is an integer far below 2**53
+    a3 = np.einsum("ij,ji->i", Af @ Af, Af).round().astype(np.int64)
     k = Ai.sum(axis=1)
     sel = k >= 2
     res["CLS"] = float(np.mean(a3[sel] / (k[sel] * (k[sel] - 1)))) if sel.any() else math.nan
@@ -258,7 +260,7 @@ def test_t1_identity():
 
 @pytest.mark.parametrize("norm", ["max", "euclidean"])
 @pytest.mark.parametrize("theiler", [1, 3])
-@pytest.mark.parametrize("n,m,tau", [(24, 2, 1), (120, 3, 4), (316, 3, 8)])
+@pytest.mark.parametrize("n,m,tau", [(24, 2, 1), (120, 3, 4), (316, 3, 8), (90, 1, 1), (150, 5, 2), (170, 7, 3)])
 def test_window_matches_brute_force(norm, theiler, n, m, tau):
     rng = np.random.default_rng(n + theiler)
     t = np.arange(n)
@@ -385,3 +387,104 @@ def test_fixed_epsilon_settings_config_and_attrs():
     for bad in ({"threshold": "radius"}, {"epsilon": -1.0}, {"epsilon_scale": "percent"}):
         with pytest.raises(ValueError):
             RQASettings(**bad)
+
+
+# ------------------------------------------------------------------------------------------- long windows
+
+def _long_series(n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    t = np.arange(n)
+    return np.sin(0.05 * t) + 0.6 * np.sin(0.05 * 2.718 * t) + 0.15 * rng.standard_normal(n)
+
+
+@pytest.mark.parametrize("norm", ["max", "euclidean"])
+@pytest.mark.parametrize("threshold", ["rate", "epsilon"])
+def test_long_window_matches_brute_force_on_one_and_two_threads(norm, threshold):
+    """N = 1400: the sampled-bracket threshold and the sorted band network, against the dense oracle; two
+    threads give the same numbers bit for bit."""
+    s = _long_series(1408, 4)
+    st = RQASettings(norm=norm, theiler=2, threshold=threshold, epsilon=0.3)
+    one = rqa_window(s, st, 4, 3)
+    two = rqa_window(s, st, 4, 3, threads=2)
+    assert one == two
+    emb = embed(s, 3, 4)
+    eps = brute_threshold(emb, st.rate, norm, 2) if threshold == "rate" else 0.3
+    assert one["epsilon"] == eps
+    _assert_same(one, oracle_rqa(distances(emb, norm) <= eps, 2))
+
+
+def test_tied_distances_fall_back_to_counting_passes():
+    """Four-level data (an ADC's steps): the sampled bracket overflows with tied distances and the exact
+    threshold comes from counting passes; ε and all 13 values still equal the dense oracle's."""
+    s = np.random.default_rng(8).integers(0, 4, 1300).astype(float)
+    for rate in (0.05, 0.3):
+        st = RQASettings(rate=rate)
+        got = rqa_window(s, st, 1, 2)
+        emb = embed(s, 2, 1)
+        eps = brute_threshold(emb, rate, "max", 1)
+        assert got["epsilon"] == eps
+        _assert_same(got, oracle_rqa(distances(emb, "max") <= eps, 1))
+
+
+def test_selection_by_counting_equals_sorting():
+    from bearingrqa.rqa import _kernels as K
+
+    s = _long_series(300, 2)
+    x = K.padded_embedding(s, 3, 3)
+    N = 300 - 6
+    bits = np.zeros((N, x.shape[1] >> 6), np.uint64)
+    for norm, name in ((K.NORM_MAX, "max"), (K.NORM_EUCLIDEAN, "euclidean")):
+        d = distances(embed(s, 3, 3), name)[np.triu_indices(N, 1)]
+        for rank in (1, 17, 2000, d.size):
+            assert K._select_by_counting(x, N, 1, norm, rank, 0.0, np.inf, bits, 1) == np.sort(d)[rank - 1]
+
+
+def test_squared_threshold_is_exact():
+    """acc <= accumulator_threshold(ε) selects exactly the squared distances whose sqrt is <= ε."""
+    from bearingrqa.rqa._simd import NORM_EUCLIDEAN, accumulator_threshold
+
+    rng = np.random.default_rng(0)
+    for eps in np.concatenate([rng.random(200) * 10, [0.0, 1e-300, 1.2, 2.0, 3.0, 1e150]]):
+        S = accumulator_threshold(float(eps), NORM_EUCLIDEAN)
+        assert math.sqrt(S) <= eps and not math.sqrt(np.nextafter(S, np.inf)) <= eps
+    assert accumulator_threshold(np.inf, NORM_EUCLIDEAN) == np.inf
+
+
+@pytest.mark.parametrize("norm", ["max", "euclidean"])
+@pytest.mark.parametrize("theiler", [1, 4])
+@pytest.mark.parametrize("m", [1, 2, 4])
+def test_band_network_matches_dense_closed_walks(norm, theiler, m):
+    """(A³)_ii from the sorted band matrix equals diag(A³) of the dense matrix, duplicate states included."""
+    from bearingrqa.rqa import _kernels as K
+    from bearingrqa.rqa import _network as Nw
+
+    rng = np.random.default_rng(m + theiler)
+    s = np.round(rng.standard_normal(700).cumsum() * 0.3, 1)  # coarse steps: many equal keys and distances
+    tau = 2
+    emb = embed(s, m, tau)
+    N = len(emb)
+    D = distances(emb, norm)
+    eps = float(np.quantile(D, 0.06))
+    idx = np.arange(N)
+    A = ((D <= eps) & (np.abs(idx[:, None] - idx[None, :]) >= theiler)).astype(float)
+    want = np.einsum("ij,ji->i", A @ A, A).round().astype(np.int64)
+    x = K.padded_embedding(s, tau, m)
+    for chunks in (1, 3):
+        bits = np.zeros((N, x.shape[1] >> 6), np.uint64)
+        got = Nw.trajectory_triangles(x, N, theiler, NORMS[norm], eps, bits, chunks)
+        np.testing.assert_array_equal(got, want)
+
+
+def test_line_measures_mode_skips_the_network_only():
+    s = _long_series(900, 1)
+    full = rqa_window(s, RQASettings(), 3, 3)
+    lines = rqa_window(s, RQASettings(measures="lines"), 3, 3)
+    for key in OUTPUTS:
+        if key in ("CLS", "TRANS"):
+            assert math.isnan(lines[key]) and not math.isnan(full[key])
+        else:
+            assert lines[key] == full[key], key
+    st = RQASettings.from_config({"rqa": {"measures": "lines"}})
+    assert st.measures == "lines" and "CLS" not in settings_attrs(st)["rqa_quantifiers"].split()
+    with pytest.raises(ValueError):
+        RQASettings(measures="network")

@@ -4,8 +4,12 @@ Layout: the embedded trajectory is ``x[k, j]`` (coordinate k of state j), padded
 of 64-column words, so that every distance to a padding column is +inf and never a recurrence. The
 recurrence matrix lives as bit-packed rows: ``bits[i, j >> 6] >> (j & 63) & 1`` is ``A_ij``.
 
+Working memory of one window: the bit matrix (N²/8 bytes), at a fixed rate the threshold's candidate pairs
+(16 bytes each, at most about 0.7 of a bit matrix, see ``threshold_and_pack``), and O(N). Threads (``n_chunks``
+> 1) split rows into interleaved chunks, so that every chunk gets the same share of the triangle.
+
 No kernel uses ``fastmath``: distances, comparisons and sums are evaluated in a fixed order, so that a plain
-numpy oracle that accumulates in the same order reproduces them bit for bit.
+numpy oracle that accumulates in the same order reproduces them bit for bit (``_simd``).
 """
 
 from __future__ import annotations
@@ -14,12 +18,25 @@ import math
 
 import numba as nb
 import numpy as np
-from llvmlite import ir
-from numba import types
-from numba.extending import intrinsic
 
-NORM_MAX = 0
-NORM_EUCLIDEAN = 1
+from bearingrqa.rqa._network import row_bounds, trajectory_triangles, triangles
+from bearingrqa.rqa._simd import (
+    NORM_EUCLIDEAN,
+    NORM_MAX,
+    TILE,
+    U0,
+    U1,
+    accumulator_distance,
+    accumulator_threshold,
+    column_mask,
+    cttz,
+    leq_mask,
+    pair_distance,
+    popcount,
+    row_distances,
+)
+
+__all__ = ["NORM_EUCLIDEAN", "NORM_MAX"]
 
 ENTR_LOG_LINES = 0
 ENTR_NONE = 1
@@ -27,38 +44,10 @@ RPDE_T_MAX = 0
 RPDE_N = 1
 TRANS_TRIPLES = 0
 TRANS_A2 = 1
+MEASURES_ALL = 0  # all 13 values
+MEASURES_LINES = 1  # the line and recurrence-time measures; CLS and TRANS (the network) are NaN
 
 N_OUT = 14  # RR, DET, L, L_max, ENTR, LAM, TT, V_max, T1, T2, RPDE, CLS, TRANS, epsilon
-
-_U1 = np.uint64(1)
-_U0 = np.uint64(0)
-_U6 = np.uint64(6)
-_U63 = np.uint64(63)
-_SAMPLE = 1 << 16  # distances sampled to bracket the threshold
-
-
-@intrinsic
-def _popcount(typingctx, x):
-    """LLVM ``ctpop`` on a uint64 (a single POPCNT / VPOPCNTQ instruction)."""
-    if x != types.uint64:
-        return None
-
-    def codegen(context, builder, signature, args):
-        return builder.ctpop(args[0])
-
-    return types.uint64(types.uint64), codegen
-
-
-@intrinsic
-def _cttz(typingctx, x):
-    """LLVM ``cttz``: index of the lowest set bit of a non-zero uint64."""
-    if x != types.uint64:
-        return None
-
-    def codegen(context, builder, signature, args):
-        return builder.cttz(args[0], ir.Constant(ir.IntType(1), 0))
-
-    return types.uint64(types.uint64), codegen
 
 
 # --------------------------------------------------------------------------------------------- embedding
@@ -78,70 +67,23 @@ def padded_embedding(series, tau, m):
     return x
 
 
-# --------------------------------------------------------------------------------------------- distances
-
-
-@nb.njit(cache=True, inline="always")
-def _row_mask(base, j0, N):
-    """Bits of word ``base // 64`` that lie in the upper triangle beyond the Theiler band (j >= j0) and
-    inside the matrix (j < N)."""
-    keep = ~_U0
-    if base < j0:  # clear columns left of the Theiler band
-        keep &= ~((_U1 << np.uint64(j0 - base)) - _U1)
-    if base + 64 > N:  # and the padding columns
-        keep &= (_U1 << np.uint64(N - base)) - _U1
-    return keep
-
-
-@nb.njit(cache=True, inline="always")
-def _row_block(x, i, base, norm, buf):
-    """Distances from state i to states base .. base+63 into ``buf`` (coordinates accumulated in order)."""
-    m = x.shape[0]
-    for b in range(64):
-        buf[b] = 0.0
-    if norm == NORM_MAX:
-        for k in range(m):
-            xi = x[k, i]
-            for b in range(64):
-                t = abs(xi - x[k, base + b])
-                if t > buf[b]:
-                    buf[b] = t
-    else:
-        for k in range(m):
-            xi = x[k, i]
-            for b in range(64):
-                t = xi - x[k, base + b]
-                buf[b] += t * t
-        for b in range(64):
-            buf[b] = math.sqrt(buf[b])
+# ------------------------------------------------------------------------------------ distances and bits
 
 
 @nb.njit(cache=True)
-def pair_distance(x, i, j, norm):
-    """Distance between states i and j, evaluated exactly as the row kernels do."""
-    m = x.shape[0]
-    d = 0.0
-    if norm == NORM_MAX:
-        for k in range(m):
-            t = abs(x[k, i] - x[k, j])
-            if t > d:
-                d = t
-    else:
-        for k in range(m):
-            t = x[k, i] - x[k, j]
-            d += t * t
-        d = math.sqrt(d)
-    return d
-
-
-@nb.njit(cache=True)
-def upper_distances(x, N, theiler, norm):
-    """All distances d_ij, j >= i + theiler, in row-major order (the exact, memory-hungry path)."""
+def n_upper(N, theiler):
+    """Upper-triangle pairs (i, j), j >= i + theiler."""
     n_up = 0
     for i in range(N):
         if N - i - theiler > 0:
             n_up += N - i - theiler
-    out = np.empty(n_up)
+    return n_up
+
+
+@nb.njit(cache=True)
+def upper_distances(x, N, theiler, norm):
+    """All distances d_ij, j >= i + theiler, in row-major order (the exact path of small windows)."""
+    out = np.empty(n_upper(N, theiler))
     p = 0
     for i in range(N):
         for j in range(i + theiler, N):
@@ -151,65 +93,69 @@ def upper_distances(x, N, theiler, norm):
 
 
 @nb.njit(cache=True)
-def _pack_upper(x, N, theiler, norm, lo, hi, bits, cap, cand_d, cand_i, cand_j):
-    """Set bit (i, j), j >= i + theiler, where d_ij < lo; store pairs with lo <= d_ij <= hi as candidates.
-
-    Returns (number of set bits, number of candidates); the candidate count exceeds ``cap`` on overflow
-    (the caller then falls back to the exact path).
-    """
+def pack_rows(x, N, theiler, norm, t_below, t_inside, bits, chunk, n_chunks, cand_d, cand_i, cand_j, c0, cap):
+    """Upper-triangle rows i = chunk, chunk + n_chunks, … (columns j >= i + theiler): bit (i, j) where the
+    accumulator is <= t_below; the pairs with t_below < accumulator <= t_inside are candidates, stored (distance,
+    i, j) from index c0 on, at most ``cap`` of them. Returns (bits set, candidates seen)."""
     W = bits.shape[1]
-    buf = np.empty(64)
-    n_below = 0
+    acc = np.empty(TILE)
+    want = t_inside > t_below
+    n_set = 0
     nc = 0
-    for i in range(N):
+    for i in range(chunk, N, n_chunks):
         j0 = i + theiler
         if j0 >= N:
             break
-        for wd in range(j0 >> 6, W):
-            base = wd << 6
-            _row_block(x, i, base, norm, buf)
-            below = _U0
-            inside = _U0
-            for b in range(64):
-                d = buf[b]
-                below |= np.uint64(d < lo) << np.uint64(b)
-                inside |= np.uint64(d <= hi) << np.uint64(b)
-            keep = _row_mask(base, j0, N)
-            below &= keep
-            inside &= keep & ~below
-            bits[i, wd] = below
-            n_below += _popcount(below)
-            while inside != _U0:
-                b = _cttz(inside)
-                inside &= inside - _U1
-                if nc < cap:
-                    cand_d[nc] = buf[b]
-                    cand_i[nc] = i
-                    cand_j[nc] = base + np.int64(b)
-                nc += 1
-    return n_below, nc
+        for t0 in range((j0 >> 6) << 6, W << 6, TILE):
+            t1 = min(t0 + TILE, W << 6)
+            row_distances(x, i, t0, t1, acc, norm)
+            for off in range(0, t1 - t0, 64):
+                base = t0 + off
+                keep = column_mask(base, j0, N)
+                below = leq_mask(acc, off, t_below) & keep
+                bits[i, base >> 6] = below
+                n_set += popcount(below)
+                if want:
+                    inside = leq_mask(acc, off, t_inside) & keep & ~below
+                    while inside != U0:
+                        b = np.int64(cttz(inside))
+                        inside &= inside - U1
+                        if nc < cap:
+                            cand_d[c0 + nc] = accumulator_distance(acc[off + b], norm)
+                            cand_i[c0 + nc] = i
+                            cand_j[c0 + nc] = base + b
+                        nc += 1
+    return n_set, nc
+
+
+@nb.njit(cache=True, parallel=True)
+def _pack_rows_parallel(x, N, theiler, norm, t_below, t_inside, bits, cand_d, cand_i, cand_j, cap, counts):
+    n_chunks = counts.shape[0]
+    for c in nb.prange(n_chunks):
+        counts[c, 0], counts[c, 1] = pack_rows(x, N, theiler, norm, t_below, t_inside, bits, c, n_chunks, cand_d,
+                                               cand_i, cand_j, c * cap, cap)
 
 
 @nb.njit(cache=True)
-def _pack_upper_leq(x, N, theiler, norm, eps, bits):
+def pack(x, N, theiler, norm, t_below, t_inside, bits, cand_d, cand_i, cand_j, cap, n_chunks):
+    """:func:`pack_rows` over all rows in ``n_chunks`` chunks (threads if > 1), chunk c storing its candidates
+    from c·cap on; returns (n_chunks, 2) counts (bits set, candidates seen)."""
+    counts = np.zeros((n_chunks, 2), np.int64)
+    if n_chunks == 1:
+        counts[0, 0], counts[0, 1] = pack_rows(x, N, theiler, norm, t_below, t_inside, bits, 0, 1, cand_d,
+                                               cand_i, cand_j, 0, cap)
+    else:
+        _pack_rows_parallel(x, N, theiler, norm, t_below, t_inside, bits, cand_d, cand_i, cand_j, cap, counts)
+    return counts
+
+
+@nb.njit(cache=True)
+def pack_leq(x, N, theiler, norm, eps, bits, n_chunks):
     """Set bit (i, j), j >= i + theiler, where d_ij <= eps. Returns the number of set bits."""
-    W = bits.shape[1]
-    buf = np.empty(64)
-    n = 0
-    for i in range(N):
-        j0 = i + theiler
-        if j0 >= N:
-            break
-        for wd in range(j0 >> 6, W):
-            base = wd << 6
-            _row_block(x, i, base, norm, buf)
-            word = _U0
-            for b in range(64):
-                word |= np.uint64(buf[b] <= eps) << np.uint64(b)
-            word &= _row_mask(base, j0, N)
-            bits[i, wd] = word
-            n += _popcount(word)
-    return n
+    no_i = np.empty(0, np.int32)
+    counts = pack(x, N, theiler, norm, accumulator_threshold(eps, norm), -1.0, bits, np.empty(0), no_i, no_i, 0,
+                  n_chunks)
+    return counts[:, 0].sum()
 
 
 @nb.njit(cache=True)
@@ -235,47 +181,83 @@ def _sample_distances(x, N, theiler, norm, n_sample):
 
 
 @nb.njit(cache=True)
-def threshold_and_pack(x, N, theiler, norm, rank, bits):
+def _select_by_counting(x, N, theiler, norm, rank, lo, hi, bits, n_chunks):
+    """The rank-th smallest upper-triangle distance, known to lie in [lo, hi] (both >= 0), by bisection over
+    the doubles between them, one counting pass each (no memory beyond ``bits``, used as scratch)."""
+    view = np.empty(1)
+    as_int = view.view(np.int64)
+    view[0] = lo
+    a = as_int[0]
+    view[0] = hi
+    b = as_int[0]
+    while a < b:  # non-negative doubles sort as their bit patterns
+        as_int[0] = a + (b - a) // 2
+        if pack_leq(x, N, theiler, norm, view[0], bits, n_chunks) >= rank:
+            b = as_int[0]
+        else:
+            a = as_int[0] + 1
+    as_int[0] = a
+    return view[0]
+
+
+@nb.njit(cache=True)
+def threshold_and_pack(x, N, theiler, norm, rank, bits, n_chunks):
     """Exact fixed-rate threshold and the upper-triangle recurrence bits in (usually) one distance pass.
 
     ``rank`` is the 1-based rank, among the upper-triangle distances (j >= i + theiler), of the threshold:
-    eps = the rank-th smallest of them. A sample of distances brackets eps in [lo, hi]; one pass sets the
-    bits with d < lo, counts them and collects the pairs in [lo, hi]; eps is then selected exactly among the
-    candidates and their bits with d <= eps are set. If the bracket missed (or overflowed) the exact path
-    is taken: all distances, a partition, a second packing pass. The result never depends on the sample.
-    Returns (eps, number of upper-triangle bits set).
+    eps = the rank-th smallest of them. A sample of S distances (S = n_up/32 within 2^16 … 2^20) brackets eps
+    in [lo, hi] at ±6σ of its binomial spread; one pass sets the bits with d < lo, counts them and collects the
+    pairs in [lo, hi] (at most 4·(6σ + 2/S)·n_up of them, 16 bytes each); eps is then selected exactly among the
+    candidates and their bits with d <= eps are set. If the bracket missed or overflowed (ties), eps is found
+    by counting passes instead; windows with at most 8 S pairs keep all their distances. The result never
+    depends on the sample. Returns (eps, number of upper-triangle bits set).
     """
-    n_up = 0
-    for i in range(N):
-        if N - i - theiler > 0:
-            n_up += N - i - theiler
-    if n_up > 8 * _SAMPLE:
-        smp = np.sort(_sample_distances(x, N, theiler, norm, _SAMPLE))
-        p = rank / n_up
-        delta = 6.0 * math.sqrt(p * (1.0 - p) / _SAMPLE) + 2.0 / _SAMPLE
-        ilo = int(math.floor((p - delta) * _SAMPLE))
-        ihi = int(math.ceil((p + delta) * _SAMPLE))
-        lo = -1.0 if ilo < 0 else smp[ilo]
-        hi = np.inf if ihi >= _SAMPLE else smp[ihi]
-        cap = int((min(p + delta, 1.0) - max(p - delta, 0.0)) * n_up * 2.0) + 1024
-        cand_d = np.empty(cap)
-        cand_i = np.empty(cap, np.int64)
-        cand_j = np.empty(cap, np.int64)
-        n_below, nc = _pack_upper(x, N, theiler, norm, lo, hi, bits, cap, cand_d, cand_i, cand_j)
-        r = rank - n_below
-        if nc <= cap and 1 <= r <= nc:
-            eps = np.partition(cand_d[:nc], r - 1)[r - 1]
-            n_set = n_below
-            for c in range(nc):
-                if cand_d[c] <= eps:
-                    i = cand_i[c]
-                    j = cand_j[c]
-                    bits[i, j >> 6] |= _U1 << np.uint64(j & 63)
-                    n_set += 1
-            return eps, n_set
-    d = upper_distances(x, N, theiler, norm)
-    eps = np.partition(d, rank - 1)[rank - 1]
-    return eps, _pack_upper_leq(x, N, theiler, norm, eps, bits)
+    n_up = n_upper(N, theiler)
+    n_sample = min(max(n_up >> 5, 1 << 16), 1 << 20)
+    if n_up <= 8 * n_sample:
+        d = upper_distances(x, N, theiler, norm)
+        eps = np.partition(d, rank - 1)[rank - 1]
+        return eps, pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
+    smp = _sample_distances(x, N, theiler, norm, n_sample)
+    p = rank / n_up
+    delta = 6.0 * math.sqrt(p * (1.0 - p) / n_sample) + 2.0 / n_sample
+    ilo = int(math.floor((p - delta) * n_sample))
+    ihi = int(math.ceil((p + delta) * n_sample))
+    lo = -1.0 if ilo < 0 else np.partition(smp, ilo)[ilo]
+    hi = np.inf if ihi >= n_sample else np.partition(smp, ihi)[ihi]
+    cap = (int((min(p + delta, 1.0) - max(p - delta, 0.0)) * n_up * 2.0) + 1024) // n_chunks + 1
+    cand_d = np.empty(cap * n_chunks)
+    cand_i = np.empty(cap * n_chunks, np.int32)
+    cand_j = np.empty(cap * n_chunks, np.int32)
+    t_below = accumulator_threshold(np.nextafter(lo, -np.inf), norm)  # d < lo
+    counts = pack(x, N, theiler, norm, t_below, accumulator_threshold(hi, norm), bits, cand_d, cand_i, cand_j,
+                  cap, n_chunks)
+    n_below = counts[:, 0].sum()
+    nc = counts[:, 1].sum()
+    r = rank - n_below
+    if 1 <= r <= nc and counts[:, 1].max() <= cap:
+        k = 0
+        for c in range(n_chunks):  # the chunks' candidates, moved together
+            for t in range(c * cap, c * cap + counts[c, 1]):
+                cand_d[k] = cand_d[t]
+                cand_i[k] = cand_i[t]
+                cand_j[k] = cand_j[t]
+                k += 1
+        eps = np.partition(cand_d[:nc], r - 1)[r - 1]
+        n_set = n_below
+        for c in range(nc):
+            if cand_d[c] <= eps:
+                i = cand_i[c]
+                j = cand_j[c]
+                bits[i, j >> 6] |= U1 << np.uint64(j & 63)
+                n_set += 1
+        return eps, n_set
+    if r < 1:
+        lo, hi = 0.0, np.nextafter(max(lo, 0.0), -np.inf)
+    elif r > nc:
+        lo, hi = np.nextafter(hi, np.inf), np.inf
+    eps = _select_by_counting(x, N, theiler, norm, rank, max(lo, 0.0), hi, bits, n_chunks)
+    return eps, pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
 
 
 @nb.njit(cache=True)
@@ -285,12 +267,12 @@ def mirror_upper(bits, N):
     for i in range(N):
         for wd in range(W):
             word = bits[i, wd]
-            while word != _U0:
-                b = _cttz(word)
-                word &= word - _U1
+            while word != U0:
+                b = cttz(word)
+                word &= word - U1
                 j = (wd << 6) + np.int64(b)
                 if j > i:
-                    bits[j, i >> 6] |= _U1 << np.uint64(i & 63)
+                    bits[j, i >> 6] |= U1 << np.uint64(i & 63)
 
 
 # --------------------------------------------------------------------------------------------- quantifiers
@@ -329,32 +311,18 @@ def _line_stats(hist, lmin, n_rec):
 
 
 @nb.njit(cache=True)
-def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode, out):
-    """All quantifiers from the symmetric bit-packed matrix A (Theiler band already removed), one pass.
+def line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, out, deg):
+    """RR, DET, L, L_max, ENTR, LAM, TT, V_max, T1, T2, RPDE into out[0:11] and the degrees into ``deg``, in one
+    pass over the set bits of the symmetric bit-packed matrix A (Theiler band already removed).
 
-    Writes RR, DET, L, L_max, ENTR, LAM, TT, V_max, T1, T2, RPDE, CLS, TRANS to out[0:13].
     Row i of A is also column i (symmetry), so every column statistic is read along rows.
     """
-    W = bits.shape[1]
     diag = np.zeros(N + 1, np.int64)  # upper-triangle diagonal line lengths
     vert = np.zeros(N + 1, np.int64)  # vertical (column) line lengths
     white = np.zeros(N + 1, np.int64)  # bounded white vertical line lengths
     last_row = np.full(N, -2, np.int64)  # per diagonal q = j - i: last row with a point on it
     cur = np.zeros(N, np.int64)  # per diagonal: length of the open line
-    deg = np.zeros(N, np.int64)
-    tri = np.zeros(N, np.int64)  # (A^3)_ii
-    lo = np.zeros(N, np.int64)
-    hi = np.zeros(N, np.int64)
-    for i in range(N):
-        a = W
-        b = -1
-        for wd in range(W):
-            if bits[i, wd] != _U0:
-                if a == W:
-                    a = wd
-                b = wd
-        lo[i] = a
-        hi[i] = b + 1
+    lo, hi = row_bounds(bits, N)
     t1_num = 0
     t1_den = 0
     t2_num = 0
@@ -369,9 +337,9 @@ def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_
         n_start = 0
         for wd in range(lo[i], hi[i]):
             word = bits[i, wd]
-            while word != _U0:
-                j = (wd << 6) + np.int64(_cttz(word))
-                word &= word - _U1
+            while word != U0:
+                j = (wd << 6) + np.int64(cttz(word))
+                word &= word - U1
                 cnt += 1
                 if j == prev + 1:
                     run += 1
@@ -398,14 +366,6 @@ def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_
                             diag[cur[q]] += 1
                         cur[q] = 1
                     last_row[q] = i
-                    # (A^2)_ij = |N(i) & N(j)|; (A^3)_ii = sum_j A_ij (A^2)_ij, shared by i and j
-                    w0 = max(lo[i], lo[j])
-                    w1 = min(hi[i], hi[j])
-                    c = _U0
-                    for ww in range(w0, w1):
-                        c += _popcount(bits[i, ww] & bits[j, ww])
-                    tri[i] += np.int64(c)
-                    tri[j] += np.int64(c)
         if run > 0:
             vert[run] += 1
         deg[i] = cnt
@@ -452,6 +412,12 @@ def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_
         h = _entropy(white, 1)
         scale = t_max if rpde_mode == RPDE_T_MAX else N - 2
         out[10] = h / math.log(scale) if scale > 1 else 0.0
+
+
+@nb.njit(cache=True)
+def network_measures(deg, tri, trans_mode, out):
+    """CLS and TRANS into out[11:13] from the degrees and (A³)_ii."""
+    N = deg.shape[0]
     cls_sum = 0.0
     cls_n = 0
     triples = 0
@@ -468,6 +434,14 @@ def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_
     out[11] = np.nan if cls_n == 0 else cls_sum / cls_n
     den = triples if trans_mode == TRANS_TRIPLES else sq
     out[12] = np.nan if den == 0 else tri_sum / den
+
+
+@nb.njit(cache=True)
+def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode, out):
+    """All 13 values of a symmetric bit-packed matrix A (Theiler band already removed) into out[0:13]."""
+    deg = np.zeros(N, np.int64)
+    line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, out, deg)
+    network_measures(deg, triangles(bits, N, 1), trans_mode, out)
 
 
 @nb.njit(cache=True)
@@ -501,13 +475,15 @@ THRESHOLD_EPSILON = 1  # ε given, in the units of the series
 THRESHOLD_EPSILON_STD = 2  # ε given as a fraction of the window's standard deviation (ddof 0)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def window_rqa(series, tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode, rpde_mode,
-               trans_mode, out):
-    """Threshold + matrix + all quantifiers for one window; NaN everywhere for a window with a NaN.
+               trans_mode, measures, n_chunks, out):
+    """Threshold + matrix + quantifiers for one window; NaN everywhere for a window with a NaN.
 
     ``threshold`` is the recurrence rate (``THRESHOLD_RATE``) or ε (``THRESHOLD_EPSILON``, or a fraction of
-    the series' standard deviation with ``THRESHOLD_EPSILON_STD``)."""
+    the series' standard deviation with ``THRESHOLD_EPSILON_STD``). ``measures``: ``MEASURES_ALL`` or
+    ``MEASURES_LINES`` (CLS and TRANS left NaN). ``n_chunks`` > 1 runs the distance and network passes on that
+    many threads (never from inside another parallel region)."""
     for t in range(series.shape[0]):
         if not np.isfinite(series[t]):
             out[:] = np.nan
@@ -522,22 +498,16 @@ def window_rqa(series, tau, m, norm, threshold_mode, threshold, theiler, l_min, 
     bits = np.zeros((N, W), np.uint64)
     if threshold_mode == THRESHOLD_RATE:
         _, rank = threshold_rank(n_all, threshold)
-        eps, _ = threshold_and_pack(x, N, theiler, norm, rank, bits)
+        eps, _ = threshold_and_pack(x, N, theiler, norm, rank, bits, n_chunks)
     else:
         eps = threshold * np.std(series) if threshold_mode == THRESHOLD_EPSILON_STD else threshold
-        _pack_upper_leq(x, N, theiler, norm, eps, bits)
+        pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
     mirror_upper(bits, N)
-    quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_mode, out)
+    deg = np.zeros(N, np.int64)
+    line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, out, deg)
+    if measures == MEASURES_ALL:
+        network_measures(deg, trajectory_triangles(x, N, theiler, norm, eps, bits, n_chunks), trans_mode, out)
+    else:
+        out[11] = np.nan
+        out[12] = np.nan
     out[13] = eps
-
-
-@nb.njit(cache=True, parallel=True)
-def windows_rqa(windows, tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode, rpde_mode,
-                trans_mode):
-    """``window_rqa`` over the rows of ``windows`` (prange: as many threads as numba's current setting)."""
-    n_win = windows.shape[0]
-    out = np.empty((n_win, N_OUT))
-    for w in nb.prange(n_win):
-        window_rqa(windows[w], tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode,
-                   rpde_mode, trans_mode, out[w])
-    return out

@@ -2,8 +2,10 @@
 
 A = R with the Theiler band |i − j| < w removed; N_rec = ΣA. Diagonal lines are counted in both
 triangles, vertical lines (and white vertical lines) in the columns of A. One numba pass over the
-bit-packed rows of A yields every histogram, the recurrence times and (A³)_ii by popcount of row-bitset
-intersections (never a dense A³). See docs/rqa.md for the definitions and the edge-case conventions:
+bit-packed rows of A yields every histogram and the recurrence times; (A³)_ii comes from popcounts of
+row-bitset intersections in the matrix of the states sorted along the attractor, where each row's neighbours
+lie in one narrow band (never a dense A³; ``_network``). See docs/rqa.md for the definitions and the edge-case
+conventions:
 
 * a fraction of recurrence points (DET, LAM) with N_rec = 0 is NaN;
 * a statistic of an empty set of lines is 0 (L, TT, L_max, V_max, ENTR; SPEC: "L = 0 if none");
@@ -14,6 +16,7 @@ intersections (never a dense A³). See docs/rqa.md for the definitions and the e
 from __future__ import annotations
 
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -29,8 +32,10 @@ OUTPUTS = (*QUANTIFIERS, "epsilon")
 _ENTR = {"log_lines": K.ENTR_LOG_LINES, "none": K.ENTR_NONE}
 _RPDE = {"t_max": K.RPDE_T_MAX, "n": K.RPDE_N}
 _TRANS = {"triples": K.TRANS_TRIPLES, "a2": K.TRANS_A2}
+_MEASURES = {"all": K.MEASURES_ALL, "lines": K.MEASURES_LINES}
 THRESHOLDS = ("rate", "epsilon")
 EPSILON_SCALES = ("absolute", "std")
+NETWORK_QUANTIFIERS = ("CLS", "TRANS")
 
 
 @dataclass(frozen=True)
@@ -43,6 +48,9 @@ class RQASettings:
     Eq 4.38) or ``a2`` (Σ(A²) = Σ k², CRP Toolbox). ``threshold``: ``rate`` (ε from the fixed recurrence
     rate, the study's choice, SPEC §8) or ``epsilon`` (a fixed ε, in the units of the analysed series with
     ``epsilon_scale = "absolute"``, or a fraction of each window's standard deviation with ``"std"``).
+    ``measures``: ``all`` (the 13 values) or ``lines`` (CLS and TRANS, the recurrence-network measures and the
+    costliest part of a long window, are left NaN; the six measures of the RP_Speed_Test protocol and the
+    other line and recurrence-time measures are computed as with ``all``).
     """
 
     rate: float = 0.05
@@ -56,6 +64,7 @@ class RQASettings:
     entropy_normalisation: str = "log_lines"
     rpde_normalisation: str = "t_max"
     trans_denominator: str = "triples"
+    measures: str = "all"
 
     def __post_init__(self):
         _check(self.rate, self.norm, self.theiler)
@@ -68,7 +77,7 @@ class RQASettings:
         if self.l_min < 1 or self.v_min < 1:
             raise ValueError("l_min and v_min must be >= 1")
         for name, allowed in (("entropy_normalisation", _ENTR), ("rpde_normalisation", _RPDE),
-                              ("trans_denominator", _TRANS)):
+                              ("trans_denominator", _TRANS), ("measures", _MEASURES)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name} must be one of {sorted(allowed)}, not {getattr(self, name)!r}")
 
@@ -89,11 +98,16 @@ class RQASettings:
             entropy_normalisation=str(rq.get("entropy_normalisation", "log_lines")),
             rpde_normalisation=str(rq.get("rpde_normalisation", "t_max")),
             trans_denominator=str(rq.get("trans_denominator", "triples")),
+            measures=str(rq.get("measures", "all")),
         )
 
     def _codes(self) -> tuple[int, int, int, int, int, int]:
         return (int(self.theiler), int(self.l_min), int(self.v_min), _ENTR[self.entropy_normalisation],
                 _RPDE[self.rpde_normalisation], _TRANS[self.trans_denominator])
+
+    def _window_args(self, tau: int, m: int) -> tuple:
+        """The arguments of ``K.window_rqa`` between the series and the thread count."""
+        return (int(tau), int(m), NORMS[self.norm], *self._threshold(), *self._codes(), _MEASURES[self.measures])
 
     def window_epsilon(self, window: np.ndarray) -> float | None:
         """The fixed ε of a window (``epsilon``, or ``epsilon`` × its standard deviation); None at fixed rate."""
@@ -127,7 +141,8 @@ def settings_attrs(settings: RQASettings) -> dict[str, Any]:
         unit = ("x the window's standard deviation (ddof 0)" if settings.epsilon_scale == "std"
                 else "in the units of the analysed series")
         attrs["rqa_threshold_method"] = f"fixed epsilon = {settings.epsilon:g} {unit}, R_ij = (d_ij <= epsilon)"
-    attrs["rqa_quantifiers"] = " ".join(QUANTIFIERS)
+    attrs["rqa_quantifiers"] = " ".join(QUANTIFIERS if settings.measures == "all"
+                                        else [q for q in QUANTIFIERS if q not in NETWORK_QUANTIFIERS])
     return attrs
 
 
@@ -149,16 +164,33 @@ def rqa_from_matrix(matrix: np.ndarray, settings: RQASettings | None = None) -> 
     return {name: float(out[i]) for i, name in enumerate(QUANTIFIERS)}
 
 
-def rqa_window(series_1d: np.ndarray, settings: RQASettings, tau: int, m: int) -> dict[str, float]:
+def _window_values(series: np.ndarray, args: tuple, threads: int) -> np.ndarray:
+    out = np.empty(K.N_OUT)
+    if threads > 1:
+        previous = numba.get_num_threads()
+        numba.set_num_threads(threads)
+        try:
+            K.window_rqa(series, *args, threads, out)
+        finally:
+            numba.set_num_threads(previous)
+    else:
+        K.window_rqa(series, *args, 1, out)
+    return out
+
+
+def _usable_threads(threads: int, n: int) -> int:
+    return max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS, n))
+
+
+def rqa_window(series_1d: np.ndarray, settings: RQASettings, tau: int, m: int,
+               threads: int = 1) -> dict[str, float]:
     """Embed (τ, m), threshold (fixed rate or fixed ε, ``settings.threshold``), and return the 13 values plus
-    ``epsilon`` (the ε used)."""
+    ``epsilon`` (the ε used). ``threads`` > 1 splits the window's distance and network passes over that many
+    threads (the numbers do not change)."""
     s = np.ascontiguousarray(series_1d, dtype=float)
     if s.ndim != 1:
         raise ValueError("rqa_window expects a 1-D series")
-    out = np.empty(K.N_OUT)
-    w, l_min, v_min, entr, rpde, trans = settings._codes()
-    K.window_rqa(s, int(tau), int(m), NORMS[settings.norm], *settings._threshold(), w, l_min, v_min, entr,
-                 rpde, trans, out)
+    out = _window_values(s, settings._window_args(tau, m), _usable_threads(threads, s.size))
     return {name: float(out[i]) for i, name in enumerate(OUTPUTS)}
 
 
@@ -166,24 +198,19 @@ def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
                 threads: int = 1) -> dict[str, np.ndarray]:
     """:func:`rqa_window` for every row of ``windows_2d``; name -> (n_windows,) array.
 
-    Uses at most ``threads`` threads (numba's thread count is set for the call and restored after), so a
-    Snakemake rule with ``threads: t`` never oversubscribes. Rows with NaN give NaN.
+    Uses at most ``threads`` threads, so a Snakemake rule with ``threads: t`` never oversubscribes: with at
+    least as many windows as threads, whole windows run side by side (the kernel releases the GIL); with
+    fewer, each window uses the threads itself (numba's thread count is set for the call and restored).
+    Rows with NaN give NaN.
     """
     win = np.ascontiguousarray(windows_2d, dtype=float)
     if win.ndim != 2:
         raise ValueError("rqa_windows expects a 2-D array (window, sample)")
-    w, l_min, v_min, entr, rpde, trans = settings._codes()
-    args = (int(tau), int(m), NORMS[settings.norm], *settings._threshold(), w, l_min, v_min, entr, rpde, trans)
-    threads = max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS, win.shape[0] or 1))
-    if threads == 1:
-        out = np.empty((win.shape[0], K.N_OUT))
-        for i in range(win.shape[0]):
-            K.window_rqa(win[i], *args, out[i])
+    args = settings._window_args(tau, m)
+    threads = _usable_threads(threads, max(win.shape[0], win.shape[1]))
+    if threads == 1 or win.shape[0] < threads:
+        out = np.stack([_window_values(w, args, threads) for w in win]) if len(win) else np.empty((0, K.N_OUT))
     else:
-        previous = numba.get_num_threads()
-        numba.set_num_threads(threads)
-        try:
-            out = K.windows_rqa(win, *args)
-        finally:
-            numba.set_num_threads(previous)
+        with ThreadPoolExecutor(threads) as pool:
+            out = np.stack(list(pool.map(lambda w: _window_values(w, args, 1), win)))
     return {name: out[:, i].copy() for i, name in enumerate(OUTPUTS)}

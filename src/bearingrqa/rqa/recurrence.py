@@ -108,11 +108,11 @@ def recurrence_bits(emb: np.ndarray, rate: float = 0.05, norm: str = "max",
     if n_all == 0:
         return bits, float("nan")
     if epsilon is not None:
-        K._pack_upper_leq(x, N, int(theiler), NORMS[norm], float(epsilon), bits)
+        K.pack_leq(x, N, int(theiler), NORMS[norm], float(epsilon), bits, 1)
         K.mirror_upper(bits, N)
         return bits, float(epsilon)
     _, rank = threshold_rank(N, rate, theiler)
-    eps, _ = K.threshold_and_pack(x, N, int(theiler), NORMS[norm], rank, bits)
+    eps, _ = K.threshold_and_pack(x, N, int(theiler), NORMS[norm], rank, bits, 1)
     K.mirror_upper(bits, N)
     return bits, float(eps)
 
