@@ -428,6 +428,7 @@ def test_tied_distances_fall_back_to_counting_passes():
 
 def test_selection_by_counting_equals_sorting():
     from bearingrqa.rqa import _kernels as K
+    from bearingrqa.rqa._engine import _select_by_counting
 
     s = _long_series(300, 2)
     x = K.padded_embedding(s, 3, 3)
@@ -436,7 +437,7 @@ def test_selection_by_counting_equals_sorting():
     for norm, name in ((K.NORM_MAX, "max"), (K.NORM_EUCLIDEAN, "euclidean")):
         d = distances(embed(s, 3, 3), name)[np.triu_indices(N, 1)]
         for rank in (1, 17, 2000, d.size):
-            assert K._select_by_counting(x, N, 1, norm, rank, 0.0, np.inf, bits, 1) == np.sort(d)[rank - 1]
+            assert _select_by_counting(x, N, 1, norm, rank, 0.0, np.inf, bits, 1) == np.sort(d)[rank - 1]
 
 
 def test_squared_threshold_is_exact():
@@ -456,7 +457,7 @@ def test_squared_threshold_is_exact():
 def test_band_network_matches_dense_closed_walks(norm, theiler, m):
     """(A³)_ii from the sorted band matrix equals diag(A³) of the dense matrix, duplicate states included."""
     from bearingrqa.rqa import _kernels as K
-    from bearingrqa.rqa import _network as Nw
+    from bearingrqa.rqa._engine import closed_walks
 
     rng = np.random.default_rng(m + theiler)
     s = np.round(rng.standard_normal(700).cumsum() * 0.3, 1)  # coarse steps: many equal keys and distances
@@ -471,7 +472,7 @@ def test_band_network_matches_dense_closed_walks(norm, theiler, m):
     x = K.padded_embedding(s, tau, m)
     for chunks in (1, 3):
         bits = np.zeros((N, x.shape[1] >> 6), np.uint64)
-        got = Nw.trajectory_triangles(x, N, theiler, NORMS[norm], eps, bits, chunks)
+        got = closed_walks(x, N, theiler, NORMS[norm], eps, bits, chunks)
         np.testing.assert_array_equal(got, want)
 
 

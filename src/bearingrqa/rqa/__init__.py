@@ -2,7 +2,8 @@
 the 13 RQA values of a window.
 
 Modules: ``embedding`` (τ from mutual information, m from false nearest neighbours), ``recurrence``
-(distances, threshold, bit-packed plots), ``quantifiers`` (RQA of windows), ``_kernels`` (numba kernels).
+(distances, threshold, bit-packed plots), ``quantifiers`` (RQA of windows); ``_kernels``, ``_simd`` and
+``_network`` (numba kernels) and ``_engine`` (a window from the kernels, threads).
 """
 
 from bearingrqa._faces import lazy_exports

@@ -4,9 +4,8 @@ Layout: the embedded trajectory is ``x[k, j]`` (coordinate k of state j), padded
 of 64-column words, so that every distance to a padding column is +inf and never a recurrence. The
 recurrence matrix lives as bit-packed rows: ``bits[i, j >> 6] >> (j & 63) & 1`` is ``A_ij``.
 
-Working memory of one window: the bit matrix (N²/8 bytes), at a fixed rate the threshold's candidate pairs
-(16 bytes each, at most about 0.7 of a bit matrix, see ``threshold_and_pack``), and O(N). Threads (``n_chunks``
-> 1) split rows into interleaved chunks, so that every chunk gets the same share of the triangle.
+The kernels release the GIL; :mod:`bearingrqa.rqa._engine` composes them into a window and runs the row
+kernels (``chunk`` of ``n_chunks`` interleaved rows) on threads.
 
 No kernel uses ``fastmath``: distances, comparisons and sums are evaluated in a fixed order, so that a plain
 numpy oracle that accumulates in the same order reproduces them bit for bit (``_simd``).
@@ -19,7 +18,7 @@ import math
 import numba as nb
 import numpy as np
 
-from bearingrqa.rqa._network import row_bounds, trajectory_triangles, triangles
+from bearingrqa.rqa._network import row_bounds, triangles
 from bearingrqa.rqa._simd import (
     NORM_EUCLIDEAN,
     NORM_MAX,
@@ -27,7 +26,6 @@ from bearingrqa.rqa._simd import (
     U0,
     U1,
     accumulator_distance,
-    accumulator_threshold,
     column_mask,
     cttz,
     leq_mask,
@@ -36,7 +34,7 @@ from bearingrqa.rqa._simd import (
     row_distances,
 )
 
-__all__ = ["NORM_EUCLIDEAN", "NORM_MAX"]
+__all__ = ["NORM_EUCLIDEAN", "NORM_MAX"]  # re-exported: the norm codes of the kernels
 
 ENTR_LOG_LINES = 0
 ENTR_NONE = 1
@@ -53,7 +51,7 @@ N_OUT = 14  # RR, DET, L, L_max, ENTR, LAM, TT, V_max, T1, T2, RPDE, CLS, TRANS,
 # --------------------------------------------------------------------------------------------- embedding
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def padded_embedding(series, tau, m):
     """``x[k, j] = s[j + k tau]`` for j < N = n - (m-1) tau, +inf in the padding columns up to 64*W."""
     n = series.shape[0]
@@ -80,7 +78,7 @@ def n_upper(N, theiler):
     return n_up
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def upper_distances(x, N, theiler, norm):
     """All distances d_ij, j >= i + theiler, in row-major order (the exact path of small windows)."""
     out = np.empty(n_upper(N, theiler))
@@ -92,11 +90,13 @@ def upper_distances(x, N, theiler, norm):
     return out
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def pack_rows(x, N, theiler, norm, t_below, t_inside, bits, chunk, n_chunks, cand_d, cand_i, cand_j, c0, cap):
     """Upper-triangle rows i = chunk, chunk + n_chunks, … (columns j >= i + theiler): bit (i, j) where the
     accumulator is <= t_below; the pairs with t_below < accumulator <= t_inside are candidates, stored (distance,
-    i, j) from index c0 on, at most ``cap`` of them. Returns (bits set, candidates seen)."""
+    i, j) from index c0 on, at most ``cap`` of them. Returns (bits set, candidates seen).
+
+    Interleaved chunks get even shares of the triangle; chunks write disjoint rows (threads may run them)."""
     W = bits.shape[1]
     acc = np.empty(TILE)
     want = t_inside > t_below
@@ -128,38 +128,40 @@ def pack_rows(x, N, theiler, norm, t_below, t_inside, bits, chunk, n_chunks, can
     return n_set, nc
 
 
-@nb.njit(cache=True, parallel=True)
-def _pack_rows_parallel(x, N, theiler, norm, t_below, t_inside, bits, cand_d, cand_i, cand_j, cap, counts):
-    n_chunks = counts.shape[0]
-    for c in nb.prange(n_chunks):
-        counts[c, 0], counts[c, 1] = pack_rows(x, N, theiler, norm, t_below, t_inside, bits, c, n_chunks, cand_d,
-                                               cand_i, cand_j, c * cap, cap)
-
-
 @nb.njit(cache=True)
-def pack(x, N, theiler, norm, t_below, t_inside, bits, cand_d, cand_i, cand_j, cap, n_chunks):
-    """:func:`pack_rows` over all rows in ``n_chunks`` chunks (threads if > 1), chunk c storing its candidates
-    from c·cap on; returns (n_chunks, 2) counts (bits set, candidates seen)."""
-    counts = np.zeros((n_chunks, 2), np.int64)
-    if n_chunks == 1:
-        counts[0, 0], counts[0, 1] = pack_rows(x, N, theiler, norm, t_below, t_inside, bits, 0, 1, cand_d,
-                                               cand_i, cand_j, 0, cap)
-    else:
-        _pack_rows_parallel(x, N, theiler, norm, t_below, t_inside, bits, cand_d, cand_i, cand_j, cap, counts)
-    return counts
+def sample_size(n_up):
+    """Pairs sampled to bracket a fixed-rate threshold: n_up / 32 within 2^16 … 2^20."""
+    return min(max(n_up >> 5, 1 << 16), 1 << 20)
 
 
-@nb.njit(cache=True)
-def pack_leq(x, N, theiler, norm, eps, bits, n_chunks):
-    """Set bit (i, j), j >= i + theiler, where d_ij <= eps. Returns the number of set bits."""
-    no_i = np.empty(0, np.int32)
-    counts = pack(x, N, theiler, norm, accumulator_threshold(eps, norm), -1.0, bits, np.empty(0), no_i, no_i, 0,
-                  n_chunks)
-    return counts[:, 0].sum()
+@nb.njit(cache=True, nogil=True)
+def compact_candidates(cand_d, cand_i, cand_j, n_cand, cap):
+    """Move chunk c's ``n_cand[c]`` candidates (stored from c·cap on) to the front; returns how many."""
+    k = 0
+    for c in range(n_cand.shape[0]):
+        for t in range(c * cap, c * cap + n_cand[c]):
+            cand_d[k] = cand_d[t]
+            cand_i[k] = cand_i[t]
+            cand_j[k] = cand_j[t]
+            k += 1
+    return k
 
 
-@nb.njit(cache=True)
-def _sample_distances(x, N, theiler, norm, n_sample):
+@nb.njit(cache=True, nogil=True)
+def set_candidate_bits(cand_d, cand_i, cand_j, k, eps, bits):
+    """Set the bits of the first k candidates with d <= eps; returns how many."""
+    n_set = 0
+    for c in range(k):
+        if cand_d[c] <= eps:
+            i = cand_i[c]
+            j = cand_j[c]
+            bits[i, j >> 6] |= U1 << np.uint64(j & 63)
+            n_set += 1
+    return n_set
+
+
+@nb.njit(cache=True, nogil=True)
+def sample_distances(x, N, theiler, norm, n_sample):
     """Distances of ``n_sample`` pseudo-random pairs with j >= i + theiler (fixed-seed LCG: reproducible)."""
     out = np.empty(n_sample)
     state = np.uint64(0x9E3779B97F4A7C15)
@@ -180,87 +182,7 @@ def _sample_distances(x, N, theiler, norm, n_sample):
     return out
 
 
-@nb.njit(cache=True)
-def _select_by_counting(x, N, theiler, norm, rank, lo, hi, bits, n_chunks):
-    """The rank-th smallest upper-triangle distance, known to lie in [lo, hi] (both >= 0), by bisection over
-    the doubles between them, one counting pass each (no memory beyond ``bits``, used as scratch)."""
-    view = np.empty(1)
-    as_int = view.view(np.int64)
-    view[0] = lo
-    a = as_int[0]
-    view[0] = hi
-    b = as_int[0]
-    while a < b:  # non-negative doubles sort as their bit patterns
-        as_int[0] = a + (b - a) // 2
-        if pack_leq(x, N, theiler, norm, view[0], bits, n_chunks) >= rank:
-            b = as_int[0]
-        else:
-            a = as_int[0] + 1
-    as_int[0] = a
-    return view[0]
-
-
-@nb.njit(cache=True)
-def threshold_and_pack(x, N, theiler, norm, rank, bits, n_chunks):
-    """Exact fixed-rate threshold and the upper-triangle recurrence bits in (usually) one distance pass.
-
-    ``rank`` is the 1-based rank, among the upper-triangle distances (j >= i + theiler), of the threshold:
-    eps = the rank-th smallest of them. A sample of S distances (S = n_up/32 within 2^16 … 2^20) brackets eps
-    in [lo, hi] at ±6σ of its binomial spread; one pass sets the bits with d < lo, counts them and collects the
-    pairs in [lo, hi] (at most 4·(6σ + 2/S)·n_up of them, 16 bytes each); eps is then selected exactly among the
-    candidates and their bits with d <= eps are set. If the bracket missed or overflowed (ties), eps is found
-    by counting passes instead; windows with at most 8 S pairs keep all their distances. The result never
-    depends on the sample. Returns (eps, number of upper-triangle bits set).
-    """
-    n_up = n_upper(N, theiler)
-    n_sample = min(max(n_up >> 5, 1 << 16), 1 << 20)
-    if n_up <= 8 * n_sample:
-        d = upper_distances(x, N, theiler, norm)
-        eps = np.partition(d, rank - 1)[rank - 1]
-        return eps, pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
-    smp = _sample_distances(x, N, theiler, norm, n_sample)
-    p = rank / n_up
-    delta = 6.0 * math.sqrt(p * (1.0 - p) / n_sample) + 2.0 / n_sample
-    ilo = int(math.floor((p - delta) * n_sample))
-    ihi = int(math.ceil((p + delta) * n_sample))
-    lo = -1.0 if ilo < 0 else np.partition(smp, ilo)[ilo]
-    hi = np.inf if ihi >= n_sample else np.partition(smp, ihi)[ihi]
-    cap = (int((min(p + delta, 1.0) - max(p - delta, 0.0)) * n_up * 2.0) + 1024) // n_chunks + 1
-    cand_d = np.empty(cap * n_chunks)
-    cand_i = np.empty(cap * n_chunks, np.int32)
-    cand_j = np.empty(cap * n_chunks, np.int32)
-    t_below = accumulator_threshold(np.nextafter(lo, -np.inf), norm)  # d < lo
-    counts = pack(x, N, theiler, norm, t_below, accumulator_threshold(hi, norm), bits, cand_d, cand_i, cand_j,
-                  cap, n_chunks)
-    n_below = counts[:, 0].sum()
-    nc = counts[:, 1].sum()
-    r = rank - n_below
-    if 1 <= r <= nc and counts[:, 1].max() <= cap:
-        k = 0
-        for c in range(n_chunks):  # the chunks' candidates, moved together
-            for t in range(c * cap, c * cap + counts[c, 1]):
-                cand_d[k] = cand_d[t]
-                cand_i[k] = cand_i[t]
-                cand_j[k] = cand_j[t]
-                k += 1
-        eps = np.partition(cand_d[:nc], r - 1)[r - 1]
-        n_set = n_below
-        for c in range(nc):
-            if cand_d[c] <= eps:
-                i = cand_i[c]
-                j = cand_j[c]
-                bits[i, j >> 6] |= U1 << np.uint64(j & 63)
-                n_set += 1
-        return eps, n_set
-    if r < 1:
-        lo, hi = 0.0, np.nextafter(max(lo, 0.0), -np.inf)
-    elif r > nc:
-        lo, hi = np.nextafter(hi, np.inf), np.inf
-    eps = _select_by_counting(x, N, theiler, norm, rank, max(lo, 0.0), hi, bits, n_chunks)
-    return eps, pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
-
-
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def mirror_upper(bits, N):
     """Symmetrise upper-triangle bits in place: A = U | U^T."""
     W = bits.shape[1]
@@ -310,7 +232,7 @@ def _line_stats(hist, lmin, n_rec):
     return frac, mean, longest
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, out, deg):
     """RR, DET, L, L_max, ENTR, LAM, TT, V_max, T1, T2, RPDE into out[0:11] and the degrees into ``deg``, in one
     pass over the set bits of the symmetric bit-packed matrix A (Theiler band already removed).
@@ -414,7 +336,7 @@ def line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, o
         out[10] = h / math.log(scale) if scale > 1 else 0.0
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def network_measures(deg, tri, trans_mode, out):
     """CLS and TRANS into out[11:13] from the degrees and (A³)_ii."""
     N = deg.shape[0]
@@ -441,7 +363,7 @@ def quantify(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, trans_
     """All 13 values of a symmetric bit-packed matrix A (Theiler band already removed) into out[0:13]."""
     deg = np.zeros(N, np.int64)
     line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, out, deg)
-    network_measures(deg, triangles(bits, N, 1), trans_mode, out)
+    network_measures(deg, triangles(bits, N), trans_mode, out)
 
 
 @nb.njit(cache=True)
@@ -473,41 +395,3 @@ def threshold_rank(n_all, rate):
 THRESHOLD_RATE = 0  # ε from the fixed recurrence rate (SPEC §8)
 THRESHOLD_EPSILON = 1  # ε given, in the units of the series
 THRESHOLD_EPSILON_STD = 2  # ε given as a fraction of the window's standard deviation (ddof 0)
-
-
-@nb.njit(cache=True, nogil=True)
-def window_rqa(series, tau, m, norm, threshold_mode, threshold, theiler, l_min, v_min, entr_mode, rpde_mode,
-               trans_mode, measures, n_chunks, out):
-    """Threshold + matrix + quantifiers for one window; NaN everywhere for a window with a NaN.
-
-    ``threshold`` is the recurrence rate (``THRESHOLD_RATE``) or ε (``THRESHOLD_EPSILON``, or a fraction of
-    the series' standard deviation with ``THRESHOLD_EPSILON_STD``). ``measures``: ``MEASURES_ALL`` or
-    ``MEASURES_LINES`` (CLS and TRANS left NaN). ``n_chunks`` > 1 runs the distance and network passes on that
-    many threads (never from inside another parallel region)."""
-    for t in range(series.shape[0]):
-        if not np.isfinite(series[t]):
-            out[:] = np.nan
-            return
-    N = series.shape[0] - (m - 1) * tau
-    n_all = n_pairs(N, theiler) if N > 0 else 0
-    if n_all == 0:
-        out[:] = np.nan
-        return
-    x = padded_embedding(series, tau, m)
-    W = x.shape[1] >> 6
-    bits = np.zeros((N, W), np.uint64)
-    if threshold_mode == THRESHOLD_RATE:
-        _, rank = threshold_rank(n_all, threshold)
-        eps, _ = threshold_and_pack(x, N, theiler, norm, rank, bits, n_chunks)
-    else:
-        eps = threshold * np.std(series) if threshold_mode == THRESHOLD_EPSILON_STD else threshold
-        pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
-    mirror_upper(bits, N)
-    deg = np.zeros(N, np.int64)
-    line_measures(bits, N, n_all, theiler, l_min, v_min, entr_mode, rpde_mode, out, deg)
-    if measures == MEASURES_ALL:
-        network_measures(deg, trajectory_triangles(x, N, theiler, norm, eps, bits, n_chunks), trans_mode, out)
-    else:
-        out[11] = np.nan
-        out[12] = np.nan
-    out[13] = eps

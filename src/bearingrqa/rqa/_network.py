@@ -21,7 +21,6 @@ from bearingrqa.rqa._simd import (
     TILE,
     U0,
     U1,
-    accumulator_threshold,
     column_mask,
     cttz,
     leq_mask,
@@ -30,7 +29,7 @@ from bearingrqa.rqa._simd import (
 )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def row_bounds(bits, N):
     """(lo, hi): the first non-zero word of each row and one past its last (lo = W, hi = 0 for an empty row)."""
     W = bits.shape[1]
@@ -45,7 +44,7 @@ def row_bounds(bits, N):
     return lo, hi
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def triangle_rows(bits, lo, hi, chunk, n_chunks, part):
     """part[p] += |N(p) ∩ N(q)| and part[q] += the same, for every recurrence (p, q), q > p, of the rows
     p = chunk, chunk + n_chunks, … of the symmetric matrix ``bits``.
@@ -91,29 +90,16 @@ def triangle_rows(bits, lo, hi, chunk, n_chunks, part):
             t += 4
 
 
-@nb.njit(cache=True, parallel=True)
-def _triangle_rows_parallel(bits, lo, hi, parts):
-    n_chunks = parts.shape[0]
-    for c in nb.prange(n_chunks):
-        triangle_rows(bits, lo, hi, c, n_chunks, parts[c])
-
-
 @nb.njit(cache=True)
-def triangles(bits, N, n_chunks):
-    """(A³)_ii of a symmetric bit-packed matrix, in ``n_chunks`` interleaved row chunks (threads if > 1)."""
+def triangles(bits, N):
+    """(A³)_ii of a symmetric bit-packed matrix (any numbering of the states)."""
     lo, hi = row_bounds(bits, N)
-    parts = np.zeros((n_chunks, N), np.int64)
-    if n_chunks == 1:
-        triangle_rows(bits, lo, hi, 0, 1, parts[0])
-    else:
-        _triangle_rows_parallel(bits, lo, hi, parts)
     tri = np.zeros(N, np.int64)
-    for c in range(n_chunks):
-        tri += parts[c]
+    triangle_rows(bits, lo, hi, 0, 1, tri)
     return tri
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, nogil=True)
 def band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, chunk, n_chunks):
     """Rows p = chunk, chunk + n_chunks, … of the recurrence matrix of the sorted states ``xs``: bit (p, q)
     where the accumulator is <= thr, evaluated over the words of the band [q_lo[p], q_hi[p]) and zero
@@ -140,42 +126,22 @@ def band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, chunk, n_chu
             bits[p, q >> 6] &= ~(U1 << np.uint64(q & 63))
 
 
-@nb.njit(cache=True, parallel=True)
-def _band_rows_parallel(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, n_chunks):
-    for c in nb.prange(n_chunks):
-        band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, c, n_chunks)
+def band_setup(x, N, norm, eps):
+    """The sorted trajectory for :func:`band_rows` (numpy): (xs, order, pos, q_lo, q_hi).
 
-
-@nb.njit(cache=True)
-def trajectory_triangles(x, N, theiler, norm, eps, bits, n_chunks):
-    """(A³)_ii, in time order, of the recurrence matrix A_ij = (d_ij <= eps, |i − j| >= theiler) of the
-    padded trajectory ``x`` (m, 64·W); ``bits`` (N, W) is overwritten with the sorted band matrix."""
+    States sorted by the sum of their coordinates (``order``, stable; ``pos`` its inverse) into ``xs`` (padded
+    with +inf like ``x``); row p's neighbours lie in columns [q_lo[p], q_hi[p]), since |Σ_k Δx_k| <= m·max|Δx_k|
+    <= m·ε or <= √m·|Δx|₂ <= √m·ε, widened by a 1e-9 relative margin for the rounding of the sums.
+    """
     m = x.shape[0]
-    key = np.zeros(N)
-    for k in range(m):
-        for j in range(N):
-            key[j] += x[k, j]
-    order = np.argsort(key, kind="mergesort")
+    key = x[:, :N].sum(axis=0)
+    order = np.argsort(key, kind="stable")
     pos = np.empty(N, np.int64)
-    for p in range(N):
-        pos[order[p]] = p
+    pos[order] = np.arange(N)
     ks = key[order]
     xs = np.full(x.shape, np.inf)
-    for k in range(m):
-        for p in range(N):
-            xs[k, p] = x[k, order[p]]
-    # |Σ_k Δx_k| <= m max|Δx_k| <= m ε, or <= √m |Δx|₂ <= √m ε; the margin covers the rounding of the sums
+    xs[:, :N] = x[:, order]
     half = eps * (m if norm == NORM_MAX else math.sqrt(m))
-    half = half * (1.0 + 1e-9) + 1e-9 * (np.max(np.abs(ks)) + 1e-300) if N else 0.0
-    q_lo = np.searchsorted(ks, ks - half, side="left")
-    q_hi = np.searchsorted(ks, ks + half, side="right")
-    thr = accumulator_threshold(eps, norm)
-    if n_chunks == 1:
-        band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, 0, 1)
-    else:
-        _band_rows_parallel(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, n_chunks)
-    tri_sorted = triangles(bits, N, n_chunks)
-    tri = np.empty(N, np.int64)
-    for i in range(N):
-        tri[i] = tri_sorted[pos[i]]
-    return tri
+    half = half * (1.0 + 1e-9) + 1e-9 * (float(np.abs(ks).max()) + 1e-300)
+    return (xs, order.astype(np.int64), pos, np.searchsorted(ks, ks - half, side="left").astype(np.int64),
+            np.searchsorted(ks, ks + half, side="right").astype(np.int64))

@@ -15,15 +15,16 @@ conventions:
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass
 from typing import Any
 
-import numba
 import numpy as np
 
 from bearingrqa.rqa import _kernels as K
+from bearingrqa.rqa._engine import window_values
 from bearingrqa.rqa.recurrence import NORMS, _check, n_pairs, pack_rows, theiler_mask
 
 QUANTIFIERS = ("RR", "DET", "L", "L_max", "ENTR", "LAM", "TT", "V_max", "T1", "T2", "RPDE", "CLS", "TRANS")
@@ -164,22 +165,8 @@ def rqa_from_matrix(matrix: np.ndarray, settings: RQASettings | None = None) -> 
     return {name: float(out[i]) for i, name in enumerate(QUANTIFIERS)}
 
 
-def _window_values(series: np.ndarray, args: tuple, threads: int) -> np.ndarray:
-    out = np.empty(K.N_OUT)
-    if threads > 1:
-        previous = numba.get_num_threads()
-        numba.set_num_threads(threads)
-        try:
-            K.window_rqa(series, *args, threads, out)
-        finally:
-            numba.set_num_threads(previous)
-    else:
-        K.window_rqa(series, *args, 1, out)
-    return out
-
-
 def _usable_threads(threads: int, n: int) -> int:
-    return max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS, n))
+    return max(1, min(int(threads), os.cpu_count() or 1, n))
 
 
 def rqa_window(series_1d: np.ndarray, settings: RQASettings, tau: int, m: int,
@@ -190,7 +177,7 @@ def rqa_window(series_1d: np.ndarray, settings: RQASettings, tau: int, m: int,
     s = np.ascontiguousarray(series_1d, dtype=float)
     if s.ndim != 1:
         raise ValueError("rqa_window expects a 1-D series")
-    out = _window_values(s, settings._window_args(tau, m), _usable_threads(threads, s.size))
+    out = window_values(s, settings._window_args(tau, m), _usable_threads(threads, s.size))
     return {name: float(out[i]) for i, name in enumerate(OUTPUTS)}
 
 
@@ -200,7 +187,7 @@ def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
 
     Uses at most ``threads`` threads, so a Snakemake rule with ``threads: t`` never oversubscribes: with at
     least as many windows as threads, whole windows run side by side (the kernel releases the GIL); with
-    fewer, each window uses the threads itself (numba's thread count is set for the call and restored).
+    fewer, each window uses the threads itself.
     Rows with NaN give NaN.
     """
     win = np.ascontiguousarray(windows_2d, dtype=float)
@@ -209,8 +196,8 @@ def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
     args = settings._window_args(tau, m)
     threads = _usable_threads(threads, max(win.shape[0], win.shape[1]))
     if threads == 1 or win.shape[0] < threads:
-        out = np.stack([_window_values(w, args, threads) for w in win]) if len(win) else np.empty((0, K.N_OUT))
+        out = np.stack([window_values(w, args, threads) for w in win]) if len(win) else np.empty((0, K.N_OUT))
     else:
         with ThreadPoolExecutor(threads) as pool:
-            out = np.stack(list(pool.map(lambda w: _window_values(w, args, 1), win)))
+            out = np.stack(list(pool.map(lambda w: window_values(w, args, 1), win)))
     return {name: out[:, i].copy() for i, name in enumerate(OUTPUTS)}

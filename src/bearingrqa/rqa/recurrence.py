@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from bearingrqa.rqa import _kernels as K
+from bearingrqa.rqa._engine import fixed_rate_bits, pack_leq
 
 NORMS = {"max": K.NORM_MAX, "euclidean": K.NORM_EUCLIDEAN}
 
@@ -108,11 +109,11 @@ def recurrence_bits(emb: np.ndarray, rate: float = 0.05, norm: str = "max",
     if n_all == 0:
         return bits, float("nan")
     if epsilon is not None:
-        K.pack_leq(x, N, int(theiler), NORMS[norm], float(epsilon), bits, 1)
+        pack_leq(x, N, int(theiler), NORMS[norm], float(epsilon), bits, 1)
         K.mirror_upper(bits, N)
         return bits, float(epsilon)
     _, rank = threshold_rank(N, rate, theiler)
-    eps, _ = K.threshold_and_pack(x, N, int(theiler), NORMS[norm], rank, bits, 1)
+    eps, _ = fixed_rate_bits(x, N, int(theiler), NORMS[norm], rank, bits, 1)
     K.mirror_upper(bits, N)
     return bits, float(eps)
 
