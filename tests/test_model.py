@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numba
 import numpy as np
 import pytest
 import yaml
@@ -33,8 +34,9 @@ def params(ric_um: float, speed_hz: float = 30.0) -> ModelParams:
     return ModelParams.from_config(MODEL, BEARING, ric_um, speed_hz)
 
 
-def spec_rhs_factory(ric_um: float, speed_hz: float):
-    """SPEC §2 written out directly from the config (numpy, sin/cos evaluated every call)."""
+def spec_rhs_factory(ric_um: float, speed_hz: float, jit: bool = False):
+    """SPEC §2 written out directly from the config (numpy, sin/cos evaluated every call); ``jit`` compiles
+    the same function with numba (the DOP853 references: 5x faster runs, same right-hand side)."""
     um, mm = 1e-6, 1e-3
     n = 2 * BEARING["balls_per_row"]
     alpha = math.radians(BEARING["contact_angle_deg"])
@@ -59,13 +61,13 @@ def spec_rhs_factory(ric_um: float, speed_hz: float):
         w_out = u_o * np.sin(n_o * psi + ph_o)
         w_in = u_i * np.sin(n_i * (psi - w_s * t) + ph_i)
         delta = x * np.sin(psi) + y * np.cos(psi) - c_row * np.cos(alpha) - w_in - w_out
-        q = np.where(delta > 0, K * np.clip(delta, 0, None) ** gam, 0.0)
+        q = np.where(delta > 0, K * np.maximum(delta, 0.0) ** gam, 0.0)
         ax = (fx + m * e * w_s**2 * np.cos(w_s * t) - c * vx - np.sum(q * np.sin(psi))) / m
         ay = (fy + m * e * w_s**2 * np.sin(w_s * t) - c * vy - np.sum(q * np.cos(psi))) / m
-        return [vx, vy, ax, ay]
+        return np.array([vx, vy, ax, ay])
 
     y0 = [0.0, ric_um * um * math.cos(alpha), 0.0, 0.0]
-    return rhs, y0
+    return (numba.njit(rhs) if jit else rhs), y0
 
 
 # ---------------------------------------------------------------- parameters and step plan
@@ -110,7 +112,7 @@ def test_step_plan_fallback_for_awkward_speed():
 
 def _dop853_rel_rms(ric_um, speed, res, t_end=None):
     t = res.dense_time if t_end is None else res.dense_time[res.dense_time <= t_end]
-    rhs, y0 = spec_rhs_factory(ric_um, speed)
+    rhs, y0 = spec_rhs_factory(ric_um, speed, jit=True)
     ref = integrate.solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, rtol=1e-10,
                               atol=[1e-17, 1e-17, 1e-14, 1e-14])
     assert ref.success

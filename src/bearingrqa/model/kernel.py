@@ -146,10 +146,14 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
                 if k < n_s:
                     accx = 0.0
                     accy = 0.0
-                    for q in range(ntap):
-                        b = (i - q) % ntap
-                        accx += taps[q] * bufx[b]
-                        accy += taps[q] * bufy[b]
+                    # taps[q] meets the sample of step i - q, in ring slot (i - q) mod L: slots slot, slot-1, …, 0,
+                    # then L-1, …, slot+1 (two runs, in the order q = 0 … L-1, so no modulo per tap)
+                    for q in range(slot + 1):
+                        accx += taps[q] * bufx[slot - q]
+                        accy += taps[q] * bufy[slot - q]
+                    for q in range(slot + 1, ntap):
+                        accx += taps[q] * bufx[slot - q + ntap]
+                        accy += taps[q] * bufy[slot - q + ntap]
                     sens[k, 0] = accx
                     sens[k, 1] = accy
         if i == n_steps:

@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
+FNN_LEAFSIZE = 64  # exact neighbours either way; 64 points a leaf queries ~20 % faster than 16 at d = 8…10
+
 
 @dataclass(frozen=True)
 class EmbeddingSettings:
@@ -159,7 +161,7 @@ def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rt
         if n_pts < 3:
             break
         emb = np.stack([s[k * tau : k * tau + n_pts] for k in range(d)], axis=1)
-        dist, nn = cKDTree(emb).query(emb, k=2)
+        dist, nn = cKDTree(emb, leafsize=FNN_LEAFSIZE).query(emb, k=2)
         # k=2 returns the point itself first unless it has exact duplicates; take the first other index
         self_first = nn[:, 0] == np.arange(n_pts)
         rd = np.where(self_first, dist[:, 1], dist[:, 0])
