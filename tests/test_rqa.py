@@ -18,6 +18,7 @@ from bearingrqa.rqa import (
     OUTPUTS,
     QUANTIFIERS,
     RQASettings,
+    pack_rows,
     rqa_from_matrix,
     rqa_window,
     rqa_windows,
@@ -455,7 +456,8 @@ def test_squared_threshold_is_exact():
 @pytest.mark.parametrize("theiler", [1, 4])
 @pytest.mark.parametrize("m", [1, 2, 4])
 def test_band_network_matches_dense_closed_walks(norm, theiler, m):
-    """(A³)_ii from the sorted band matrix equals diag(A³) of the dense matrix, duplicate states included."""
+    """(A³)_ii from the sorted band matrix, and from the time-ordered one, equals diag(A³) of the dense matrix,
+    duplicate states included, on one chunk and three."""
     from bearingrqa.rqa import _kernels as K
     from bearingrqa.rqa._engine import closed_walks
 
@@ -471,9 +473,10 @@ def test_band_network_matches_dense_closed_walks(norm, theiler, m):
     want = np.einsum("ij,ji->i", A @ A, A).round().astype(np.int64)
     x = K.padded_embedding(s, tau, m)
     for chunks in (1, 3):
-        bits = np.zeros((N, x.shape[1] >> 6), np.uint64)
-        got = closed_walks(x, N, theiler, NORMS[norm], eps, bits, chunks)
-        np.testing.assert_array_equal(got, want)
+        for band_max_fraction in (1.0, 0.0):  # the sorted band matrix; the time-ordered one
+            bits = pack_rows(A.astype(bool))
+            got = closed_walks(x, N, theiler, NORMS[norm], eps, bits, chunks, band_max_fraction)
+            np.testing.assert_array_equal(got, want)
 
 
 def test_line_measures_mode_skips_the_network_only():

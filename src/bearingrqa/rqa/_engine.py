@@ -111,10 +111,23 @@ def fixed_rate_bits(x, N, theiler, norm, rank, bits, n_chunks) -> tuple[float, i
     return eps, pack_leq(x, N, theiler, norm, eps, bits, n_chunks)
 
 
-def closed_walks(x, N, theiler, norm, eps, bits, n_chunks) -> np.ndarray:
-    """(A³)_ii in time order of A_ij = (d_ij <= ε, |i − j| >= theiler), from the sorted band matrix, which is
-    built in ``bits`` (overwritten)."""
+BAND_MAX_FRACTION = 0.3  # sorted band wider than this share of the window: intersect the time-ordered rows
+
+
+def closed_walks(x, N, theiler, norm, eps, bits, n_chunks, band_max_fraction=BAND_MAX_FRACTION) -> np.ndarray:
+    """(A³)_ii in time order of A_ij = (d_ij <= ε, |i − j| >= theiler); ``bits`` holds that symmetric matrix.
+
+    With a sorted band narrower than ``band_max_fraction`` of the window the intersections run on the band
+    matrix, built in ``bits`` (overwritten): RP_Speed_Test at N = 21 185, 34 of 332 words a row, 0.35 s
+    against 3.4 s. Otherwise on ``bits`` as it is: a 5 % rate in 8 dimensions (maximum norm, N ≈ 2950) has a
+    band of 99.7 % of the window, 9 ms in time order against 27 ms for the band.
+    """
     xs, order, pos, q_lo, q_hi = Nw.band_setup(x, N, norm, float(eps))
+    if float(np.mean(q_hi - q_lo)) > band_max_fraction * N:
+        lo, hi = Nw.row_bounds(bits, N)
+        parts = np.zeros((n_chunks, N), np.int64)
+        run_chunks(lambda c, n: Nw.triangle_rows(bits, lo, hi, c, n, parts[c]), n_chunks)
+        return parts.sum(axis=0)
     thr = accumulator_threshold(float(eps), norm)
     run_chunks(lambda c, n: Nw.band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, c, n), n_chunks)
     lo, hi = Nw.row_bounds(bits, N)

@@ -3,10 +3,12 @@
 (A³)_ii = Σ_j A_ij |N(i) ∩ N(j)| is a popcount of row-bitset intersections for every recurrence: in time
 order the neighbours of a state are spread over the whole window, so that work grows with RR·N³/64 and the
 rows leave the caches. The count does not depend on how the states are numbered, so for a trajectory it is
-taken on the recurrence matrix of the states sorted by the sum of their coordinates: two states closer than
-ε differ in that sum by at most m·ε (maximum norm) or √m·ε (Euclidean), so each row's neighbours lie in one
-narrow band of columns, which is all the distances that are evaluated and all the words that are
-intersected. The band matrix reuses the time-ordered matrix's memory once the line measures are taken.
+taken on the recurrence matrix of the states sorted by a key: two states closer than ε differ in their first
+coordinate by at most ε (maximum norm) or in the sum of their coordinates by at most √m·ε (Euclidean), so
+each row's neighbours lie in one band of columns, which is all the distances that are evaluated and all the
+words that are intersected. The band matrix reuses the time-ordered matrix's memory once the line measures
+are taken. Where the band covers most of the window (a large ε, as at a 5 % rate in 8 dimensions), the
+time-ordered matrix is intersected as it is (``_engine.closed_walks`` chooses; the count is the same).
 """
 
 from __future__ import annotations
@@ -129,19 +131,23 @@ def band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, chunk, n_chu
 def band_setup(x, N, norm, eps):
     """The sorted trajectory for :func:`band_rows` (numpy): (xs, order, pos, q_lo, q_hi).
 
-    States sorted by the sum of their coordinates (``order``, stable; ``pos`` its inverse) into ``xs`` (padded
-    with +inf like ``x``); row p's neighbours lie in columns [q_lo[p], q_hi[p]), since |Σ_k Δx_k| <= m·max|Δx_k|
-    <= m·ε or <= √m·|Δx|₂ <= √m·ε, widened by a 1e-9 relative margin for the rounding of the sums.
+    States sorted by a key (``order``, stable; ``pos`` its inverse) into ``xs`` (padded with +inf like ``x``);
+    row p's neighbours lie in columns [q_lo[p], q_hi[p]). The key is the first coordinate for the maximum
+    norm (|Δx_0| <= max|Δx_k| <= ε) and the sum of the coordinates for the Euclidean norm (|Σ_k Δx_k| <=
+    √m·|Δx|₂ <= √m·ε, narrower than one coordinate's band when the coordinates are correlated); the band is
+    widened by a 1e-9 relative margin for the rounding of the sums.
     """
     m = x.shape[0]
-    key = x[:, :N].sum(axis=0)
+    if norm == NORM_MAX:
+        key, half = x[0, :N].copy(), eps
+    else:
+        key, half = x[:, :N].sum(axis=0), eps * math.sqrt(m)
     order = np.argsort(key, kind="stable")
     pos = np.empty(N, np.int64)
     pos[order] = np.arange(N)
     ks = key[order]
     xs = np.full(x.shape, np.inf)
     xs[:, :N] = x[:, order]
-    half = eps * (m if norm == NORM_MAX else math.sqrt(m))
     half = half * (1.0 + 1e-9) + 1e-9 * (float(np.abs(ks).max()) + 1e-300)
     return (xs, order.astype(np.int64), pos, np.searchsorted(ks, ks - half, side="left").astype(np.int64),
             np.searchsorted(ks, ks + half, side="right").astype(np.int64))
