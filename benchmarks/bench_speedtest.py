@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import resource
 import statistics
 import subprocess
 import sys
@@ -80,10 +79,12 @@ def pyunicorn_rqa(x: np.ndarray):
     rp.white_vert_entropy()
 
 
-def rss_mb() -> float:
-    """Resident set size of this process now (MB)."""
-    with open("/proc/self/statm") as f:
-        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 1e6
+def rss_mb(field: str = "VmRSS") -> float:
+    """Resident set size of this process now (``VmRSS``) or its high-water mark (``VmHWM``), MB. VmHWM belongs
+    to this process image (getrusage's ru_maxrss would carry a parent's peak over fork and exec)."""
+    with open("/proc/self/status") as f:
+        line = next(x for x in f if x.startswith(field + ":"))
+    return int(line.split()[1]) * 1024 / 1e6
 
 
 def window_memory(n: int, measures: str, threshold: str) -> None:
@@ -96,7 +97,7 @@ def window_memory(n: int, measures: str, threshold: str) -> None:
     rqa_window(series[:2000], settings, 6, 3)  # load the compiled kernels
     before = rss_mb()
     rqa_window(series, settings, 6, 3)
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e6  # KiB on Linux
+    peak = rss_mb("VmHWM")
     print(f"{max(peak - before, 0.0):.1f}")
 
 
@@ -137,7 +138,8 @@ def main() -> None:
         # N embedded states need N + (m - 1) tau samples
         x = series[: n + 2 * 6]
         values = rqa_window(x, SETTINGS, 6, 3)
-        assert rqa_window(x, SETTINGS, 6, 3, threads=args.threads) == values
+        np.testing.assert_array_equal(list(rqa_window(x, SETTINGS, 6, 3, threads=args.threads).values()),
+                                      list(values.values()))  # the same numbers on threads (NaN == NaN)
         t6 = timed(lambda x=x: rqa_window(x, six, 6, 3), args.repeats)
         t13 = timed(lambda x=x: rqa_window(x, SETTINGS, 6, 3), args.repeats)
         tt = timed(lambda x=x: rqa_window(x, SETTINGS, 6, 3, threads=args.threads), args.repeats)
