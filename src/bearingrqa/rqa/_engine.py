@@ -6,7 +6,7 @@ are called directly. No numba ``parallel=True`` code is involved, so nothing nes
 compiled when one thread is used.
 
 Working memory of one window: the bit matrix (N²/8 bytes), at a fixed rate the threshold's candidate pairs
-(16 bytes each, about 0.45 of a bit matrix at N = 21 185), and O(N).
+(16 bytes each; 14 MB, a quarter of a bit matrix, measured at N = 21 185), and O(N).
 """
 
 from __future__ import annotations
