@@ -59,11 +59,16 @@ def _select_by_counting(x, N, theiler, norm, rank, lo, hi, bits, n_chunks) -> fl
     return float(np.int64(a).view(np.float64))
 
 
+def sample_size(n_up: int) -> int:
+    """Pairs sampled to bracket a fixed-rate threshold: n_up / 32 within 2^16 … 2^20."""
+    return min(max(n_up >> 5, 1 << 16), 1 << 20)
+
+
 def _sampled_bracket(x, N, theiler, norm, rank, n_up) -> tuple[float, float, int]:
-    """(lo, hi, cap): S sampled distances (``K.sample_size``, fixed-seed LCG pairs) bracket the rank-th smallest
+    """(lo, hi, cap): S sampled distances (``sample_size``, fixed-seed LCG pairs) bracket the rank-th smallest
     upper-triangle distance at ±(6σ + 2/S) of its binomial rank spread; ``cap`` bounds the pairs expected in
     [lo, hi] twice over. lo = −1 or hi = +inf where the bracket reaches past the ends."""
-    n_sample = int(K.sample_size(n_up))
+    n_sample = sample_size(n_up)
     smp = K.sample_distances(x, N, theiler, norm, n_sample)
     p = rank / n_up
     delta = 6.0 * math.sqrt(p * (1.0 - p) / n_sample) + 2.0 / n_sample
@@ -85,7 +90,7 @@ def fixed_rate_bits(x, N, theiler, norm, rank, bits, n_chunks) -> tuple[float, i
     the sample.
     """
     n_up = int(K.n_upper(N, theiler))
-    if n_up <= 8 * K.sample_size(n_up):
+    if n_up <= 8 * sample_size(n_up):
         d = K.upper_distances(x, N, theiler, norm)
         eps = float(np.partition(d, rank - 1)[rank - 1])
         del d
@@ -114,6 +119,14 @@ def fixed_rate_bits(x, N, theiler, norm, rank, bits, n_chunks) -> tuple[float, i
 BAND_MAX_FRACTION = 0.3  # sorted band wider than this share of the window: intersect the time-ordered rows
 
 
+def _row_intersections(bits, N, n_chunks) -> np.ndarray:
+    """(A³)_ii of the symmetric matrix ``bits``, in its own numbering, over ``n_chunks`` row chunks."""
+    lo, hi = Nw.row_bounds(bits, N)
+    parts = np.zeros((n_chunks, N), np.int64)
+    run_chunks(lambda c, n: Nw.triangle_rows(bits, lo, hi, c, n, parts[c]), n_chunks)
+    return parts.sum(axis=0)
+
+
 def closed_walks(x, N, theiler, norm, eps, bits, n_chunks, band_max_fraction=BAND_MAX_FRACTION) -> np.ndarray:
     """(A³)_ii in time order of A_ij = (d_ij <= ε, |i − j| >= theiler); ``bits`` holds that symmetric matrix.
 
@@ -122,18 +135,14 @@ def closed_walks(x, N, theiler, norm, eps, bits, n_chunks, band_max_fraction=BAN
     against 3.4 s. Otherwise on ``bits`` as it is: a 5 % rate in 8 dimensions (maximum norm, N ≈ 2950) has a
     band of 99.7 % of the window, 9 ms in time order against 27 ms for the band.
     """
-    xs, order, pos, q_lo, q_hi = Nw.band_setup(x, N, norm, float(eps))
+    order, pos, q_lo, q_hi = Nw.band_setup(x, N, norm, float(eps))
     if float(np.mean(q_hi - q_lo)) > band_max_fraction * N:
-        lo, hi = Nw.row_bounds(bits, N)
-        parts = np.zeros((n_chunks, N), np.int64)
-        run_chunks(lambda c, n: Nw.triangle_rows(bits, lo, hi, c, n, parts[c]), n_chunks)
-        return parts.sum(axis=0)
+        return _row_intersections(bits, N, n_chunks)
+    xs = np.full(x.shape, np.inf)  # the states in sorted order, padded like x
+    xs[:, :N] = x[:, order]
     thr = accumulator_threshold(float(eps), norm)
     run_chunks(lambda c, n: Nw.band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, c, n), n_chunks)
-    lo, hi = Nw.row_bounds(bits, N)
-    parts = np.zeros((n_chunks, N), np.int64)
-    run_chunks(lambda c, n: Nw.triangle_rows(bits, lo, hi, c, n, parts[c]), n_chunks)
-    return parts.sum(axis=0)[pos]
+    return _row_intersections(bits, N, n_chunks)[pos]
 
 
 def window_values(series: np.ndarray, args: tuple, n_chunks: int = 1) -> np.ndarray:

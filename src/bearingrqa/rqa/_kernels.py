@@ -128,12 +128,6 @@ def pack_rows(x, N, theiler, norm, t_below, t_inside, bits, chunk, n_chunks, can
     return n_set, nc
 
 
-@nb.njit(cache=True)
-def sample_size(n_up):
-    """Pairs sampled to bracket a fixed-rate threshold: n_up / 32 within 2^16 … 2^20."""
-    return min(max(n_up >> 5, 1 << 16), 1 << 20)
-
-
 @nb.njit(cache=True, nogil=True)
 def compact_candidates(cand_d, cand_i, cand_j, n_cand, cap):
     """Move chunk c's ``n_cand[c]`` candidates (stored from c·cap on) to the front; returns how many."""

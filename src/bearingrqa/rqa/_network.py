@@ -129,10 +129,10 @@ def band_rows(xs, order, pos, q_lo, q_hi, theiler, norm, thr, bits, chunk, n_chu
 
 
 def band_setup(x, N, norm, eps):
-    """The sorted trajectory for :func:`band_rows` (numpy): (xs, order, pos, q_lo, q_hi).
+    """The sorted order for :func:`band_rows` (numpy): (order, pos, q_lo, q_hi).
 
-    States sorted by a key (``order``, stable; ``pos`` its inverse) into ``xs`` (padded with +inf like ``x``);
-    row p's neighbours lie in columns [q_lo[p], q_hi[p]). The key is the first coordinate for the maximum
+    States sorted by a key (``order``, stable; ``pos`` its inverse); row p's neighbours lie in columns
+    [q_lo[p], q_hi[p]) of the sorted states. The key is the first coordinate for the maximum
     norm (|Δx_0| <= max|Δx_k| <= ε) and the sum of the coordinates for the Euclidean norm (|Σ_k Δx_k| <=
     √m·|Δx|₂ <= √m·ε, narrower than one coordinate's band when the coordinates are correlated); the band is
     widened by a 1e-9 relative margin for the rounding of the sums.
@@ -146,8 +146,6 @@ def band_setup(x, N, norm, eps):
     pos = np.empty(N, np.int64)
     pos[order] = np.arange(N)
     ks = key[order]
-    xs = np.full(x.shape, np.inf)
-    xs[:, :N] = x[:, order]
     half = half * (1.0 + 1e-9) + 1e-9 * (float(np.abs(ks).max()) + 1e-300)
-    return (xs, order.astype(np.int64), pos, np.searchsorted(ks, ks - half, side="left").astype(np.int64),
+    return (order.astype(np.int64), pos, np.searchsorted(ks, ks - half, side="left").astype(np.int64),
             np.searchsorted(ks, ks + half, side="right").astype(np.int64))
