@@ -44,6 +44,9 @@ TRANS_TRIPLES = 0
 TRANS_A2 = 1
 MEASURES_ALL = 0  # all 13 values
 MEASURES_LINES = 1  # the line and recurrence-time measures; CLS and TRANS (the network) are NaN
+THRESHOLD_RATE = 0  # ε from the fixed recurrence rate (SPEC §8)
+THRESHOLD_EPSILON = 1  # ε given, in the units of the series
+THRESHOLD_EPSILON_STD = 2  # ε given as a fraction of the window's standard deviation (ddof 0)
 
 N_OUT = 14  # RR, DET, L, L_max, ENTR, LAM, TT, V_max, T1, T2, RPDE, CLS, TRANS, epsilon
 
@@ -385,7 +388,3 @@ def threshold_rank(n_all, rate):
         k = n_all
     return k, (k + 1) // 2
 
-
-THRESHOLD_RATE = 0  # ε from the fixed recurrence rate (SPEC §8)
-THRESHOLD_EPSILON = 1  # ε given, in the units of the series
-THRESHOLD_EPSILON_STD = 2  # ε given as a fraction of the window's standard deviation (ddof 0)

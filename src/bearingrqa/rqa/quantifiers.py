@@ -3,9 +3,9 @@
 A = R with the Theiler band |i − j| < w removed; N_rec = ΣA. Diagonal lines are counted in both
 triangles, vertical lines (and white vertical lines) in the columns of A. One numba pass over the
 bit-packed rows of A yields every histogram and the recurrence times; (A³)_ii comes from popcounts of
-row-bitset intersections in the matrix of the states sorted along the attractor, where each row's neighbours
-lie in one narrow band (never a dense A³; ``_network``). See docs/rqa.md for the definitions and the edge-case
-conventions:
+row-bitset intersections, on the matrix of the states sorted along the attractor where each row's neighbours
+then lie in one narrow band, else on A itself (never a dense A³; ``_engine.closed_walks``). See docs/rqa.md
+for the definitions and the edge-case conventions:
 
 * a fraction of recurrence points (DET, LAM) with N_rec = 0 is NaN;
 * a statistic of an empty set of lines is 0 (L, TT, L_max, V_max, ENTR; SPEC: "L = 0 if none");
@@ -107,7 +107,7 @@ class RQASettings:
                 _RPDE[self.rpde_normalisation], _TRANS[self.trans_denominator])
 
     def _window_args(self, tau: int, m: int) -> tuple:
-        """The arguments of ``K.window_rqa`` between the series and the thread count."""
+        """The ``args`` of :func:`bearingrqa.rqa._engine.window_values` (kernel codes) for this (τ, m)."""
         return (int(tau), int(m), NORMS[self.norm], *self._threshold(), *self._codes(), _MEASURES[self.measures])
 
     def window_epsilon(self, window: np.ndarray) -> float | None:
