@@ -123,6 +123,7 @@ embedding:
   fnn_atol: 2.0
   fnn_fraction: 0.01                 # m = smallest dimension with FNN fraction below this
   max_dim: 10
+  fnn_curve: to_m                    # FNN fractions up to m (NaN above; ~45 % faster) or full: every d <= max_dim
   estimate_max_samples: 12000       # auto mode: τ and m from the first samples of the filtered recording
 
 # §8 Recurrence plot

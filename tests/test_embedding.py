@@ -103,3 +103,27 @@ def test_fixed_mode_without_curves_gives_the_same_pair_and_skips_the_work():
     assert full.fnn_curve.size == st.max_dim and bare.fnn_curve.size == bare.mi_curve.size == 0
     auto = EmbeddingSettings(mode="auto")
     assert estimate_embedding(s, auto, curves=False).fnn_curve.size == auto.max_dim  # auto needs its curves
+
+
+def test_fnn_curve_to_m_stops_at_m_and_changes_nothing_below():
+    # a noisy Lorenz x: m = 3, and the full curve continues to 10 dimensions
+    def lorenz(t, u):
+        return [10 * (u[1] - u[0]), u[0] * (28 - u[2]) - u[1], u[0] * u[1] - 8 / 3 * u[2]]
+
+    sol = solve_ivp(lorenz, (0, 60), [1, 1, 1], t_eval=np.arange(0, 60, 0.02), rtol=1e-9, atol=1e-9)
+    s = sol.y[0][500:]
+    short = estimate_embedding(s, EmbeddingSettings(fnn_curve="to_m"))
+    full = estimate_embedding(s, EmbeddingSettings(fnn_curve="full"))
+    assert (short.tau, short.m, short.method) == (full.tau, full.m, full.method) == (short.tau, 3, "mi+fnn")
+    np.testing.assert_array_equal(short.fnn_curve[:3], full.fnn_curve[:3])
+    assert np.all(np.isnan(short.fnn_curve[3:])) and np.all(np.isfinite(full.fnn_curve))
+    assert short.fnn_curve[2] < 0.01 <= short.fnn_curve[1]
+    # no dimension below the fraction: both search to max_dim and agree everywhere
+    noise = np.random.default_rng(3).standard_normal(1500)
+    a = estimate_embedding(noise, EmbeddingSettings(max_dim=4, fnn_curve="to_m"))
+    b = estimate_embedding(noise, EmbeddingSettings(max_dim=4, fnn_curve="full"))
+    assert a.m == b.m == 4 and a.method.endswith("max_dim")
+    np.testing.assert_array_equal(a.fnn_curve, b.fnn_curve)
+    assert EmbeddingSettings.from_config({"embedding": {"fnn_curve": "full"}}).fnn_curve == "full"
+    with pytest.raises(ValueError, match="fnn_curve"):
+        EmbeddingSettings(fnn_curve="all")

@@ -3,6 +3,7 @@
 import copy
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from bearingrqa.experiment import (
@@ -12,6 +13,7 @@ from bearingrqa.experiment import (
     housing_transfer,
     plan,
     read_recording,
+    recording_csv_text,
     recording_filename,
     ring_temperature_difference,
     study_delta_t_at,
@@ -99,3 +101,16 @@ def test_rqa_of_rig_windows_is_finite_everywhere(small_config):
         for q in QUANTIFIERS:
             assert np.all(np.isfinite(ds[q].values)), (rec.filename, q)
         np.testing.assert_allclose(ds["RR"].values, 0.05, atol=1e-3)
+
+
+def test_recording_csv_text_is_pandas_to_csv_byte_for_byte():
+    rng = np.random.default_rng(4)
+    values = rng.normal(size=(500, 4)) * np.logspace(-12, 8, 500)[:, None]
+    values[0] = [-0.0, 0.0, 1e300, -1e-300]
+    values[1] = [1.0, 123456789012.0, 0.1, 2.0 / 3.0]
+    frame = pd.DataFrame(values, columns=["time_s", "acc_vertical", "acc_horizontal", "v_ir"])
+    assert recording_csv_text(frame) == frame.to_csv(index=False, float_format="%.10g")
+    assert recording_csv_text(frame, 6) == frame.to_csv(index=False, float_format="%.6g")
+    frame.iloc[3, 2] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        recording_csv_text(frame)

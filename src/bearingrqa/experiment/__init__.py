@@ -17,7 +17,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "scan_recording",
     ),
     "rig": (
-        "draw_bearing", "generate_recording", "housing_transfer", "plan", "recording_filename", "write_recording_csv",
+        "draw_bearing", "generate_recording", "housing_transfer", "plan", "recording_csv_text", "recording_filename",
+        "write_recording_csv",
     ),
     "thermal": (
         "RingTemperatureMeans", "Thermistor", "clearance_reduction_tables", "clearance_reduction_um",

@@ -93,7 +93,8 @@ def windows_metadata(n_windows: int, result: EmbeddingResult, settings: Preproce
     ds = xr.Dataset(
         {
             "mutual_information": (("lag",), result.mi_curve, {"units": "nat"}),
-            "fnn_fraction": (("dimension",), result.fnn_curve, {"units": "1"}),
+            "fnn_fraction": (("dimension",), result.fnn_curve,
+                             {"units": "1", "comment": "NaN: not computed (above m with embedding.fnn_curve = to_m)"}),
         },
         coords={
             "window": np.arange(n_windows),

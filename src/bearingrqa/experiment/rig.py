@@ -19,6 +19,7 @@ import numpy as np
 import pandas as pd
 from scipy import signal as sps
 
+from bearingrqa.atomic import write_text
 from bearingrqa.experiment.recordings import TRUTH_PREFIX
 from bearingrqa.experiment.thermal import Thermistor, clearance_reduction_um, study_delta_t_at
 from bearingrqa.model import ModelParams, simulate
@@ -179,11 +180,18 @@ def generate_recording(
     return pd.DataFrame(columns), truth
 
 
+def recording_csv_text(frame: pd.DataFrame, digits: int = 10) -> str:
+    """The text of ``frame.to_csv(index=False, float_format="%.<digits>g")`` for a frame of finite floats,
+    formatted by one C-level ``%`` over all values: the same bytes, ~10× faster than pandas' per-value
+    formatting (0.3 s of a 12 000-row recording)."""
+    values = frame.to_numpy(dtype=float)
+    if not np.all(np.isfinite(values)):
+        raise ValueError("recording_csv_text expects finite values (pandas would write NaN as an empty field)")
+    header = ",".join(map(str, frame.columns)) + "\n"
+    row = ",".join([f"%.{int(digits)}g"] * values.shape[1]) + "\n"
+    return header + (row * values.shape[0]) % tuple(values.ravel().tolist())
+
+
 def write_recording_csv(frame: pd.DataFrame, path: str | Path) -> Path:
     """Write one recording atomically with 10 significant digits (bitwise reproducible); returns the path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".csv.part")
-    frame.to_csv(tmp, index=False, float_format="%.10g")
-    tmp.replace(path)
-    return path
+    return write_text(path, recording_csv_text(frame))

@@ -2,7 +2,9 @@
 
 τ: the first local minimum of the histogram mutual information I(τ) (Eq 7.6); fallback: the first zero of
 the autocorrelation (Eq 7.5). m: false nearest neighbours (Kennel et al. 1992): the smallest m whose FNN
-fraction is below ``fnn_fraction`` (1 %), searched up to ``max_dim``.
+fraction is below ``fnn_fraction`` (1 %), searched up to ``max_dim``. The FNN curve is computed up to that m
+(``fnn_curve = "to_m"``, the default: the dimensions above m cost ~45 % of the estimate and decide nothing)
+or over every dimension up to ``max_dim`` (``"full"``); m is the same either way.
 Embedded vectors x_i = (s_i, s_{i+τ}, …, s_{i+(m−1)τ}), i = 0 … N−1, N = n − (m−1)τ.
 """
 
@@ -15,6 +17,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
+FNN_CURVES = ("to_m", "full")
 FNN_LEAFSIZE = 64  # exact neighbours either way; 64 points a leaf queries ~20 % faster than 16 at d = 8…10
 
 
@@ -22,7 +25,8 @@ FNN_LEAFSIZE = 64  # exact neighbours either way; 64 points a leaf queries ~20 %
 class EmbeddingSettings:
     """Parameters of config section ``embedding`` for one data source.
 
-    ``mode`` is ``auto`` (estimate τ, m per recording) or ``fixed`` (use ``tau``, ``m``).
+    ``mode`` is ``auto`` (estimate τ, m per recording) or ``fixed`` (use ``tau``, ``m``); ``fnn_curve`` is
+    ``to_m`` (FNN fractions up to the first dimension below ``fnn_fraction``, NaN above) or ``full``.
     """
 
     mode: str = "auto"
@@ -34,10 +38,13 @@ class EmbeddingSettings:
     fnn_atol: float = 2.0
     fnn_fraction: float = 0.01
     max_dim: int = 10
+    fnn_curve: str = "to_m"
 
     def __post_init__(self):
         if self.mode not in ("auto", "fixed"):
             raise ValueError(f"embedding mode must be 'auto' or 'fixed', not {self.mode!r}")
+        if self.fnn_curve not in FNN_CURVES:
+            raise ValueError(f"embedding fnn_curve must be one of {FNN_CURVES}, not {self.fnn_curve!r}")
         if self.tau < 1 or self.m < 1 or self.max_tau < 2 or self.max_dim < 1 or self.mi_bins < 2:
             raise ValueError("embedding: tau, m, max_dim >= 1, max_tau >= 2 and mi_bins >= 2 are required")
 
@@ -61,6 +68,7 @@ class EmbeddingSettings:
             fnn_atol=float(sec.get("fnn_atol", 2.0)),
             fnn_fraction=float(sec.get("fnn_fraction", 0.01)),
             max_dim=int(sec.get("max_dim", 10)),
+            fnn_curve=str(sec.get("fnn_curve", "to_m")),
         )
 
 
@@ -69,7 +77,8 @@ class EmbeddingResult:
     """τ and m with the curves they were read from.
 
     ``mi_curve[t]`` = I(t) in nats for t = 0 … max_tau; ``fnn_curve[d-1]`` = FNN fraction at dimension d
-    (d = 1 … max_dim, computed with the chosen τ); ``method`` says how τ and m were found, e.g.
+    (d = 1 … max_dim, computed with the chosen τ; NaN where not computed: above m with ``fnn_curve = "to_m"``,
+    or where the series is too short); ``method`` says how τ and m were found, e.g.
     ``"mi+fnn"``, ``"acf+fnn"``, ``"max_tau+fnn"``, ``"mi+max_dim"`` or ``"fixed"``.
     """
 
@@ -144,13 +153,14 @@ def first_zero(curve: np.ndarray) -> int | None:
 
 
 def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rtol: float = 10.0,
-                             atol: float = 2.0) -> np.ndarray:
+                             atol: float = 2.0, stop_below: float | None = None) -> np.ndarray:
     """Kennel et al. (1992) FNN fraction for d = 1 … max_dim (Euclidean norm, cKDTree neighbours).
 
     For each state of the d-dimensional embedding that has a (d+1)-th coordinate (i < n − dτ), its nearest
     neighbour (itself excluded) is false if |s_{i+dτ} − s_{nn+dτ}| / R_d > rtol (criterion 1) or
     R_{d+1} / σ > atol (criterion 2, σ = the series' standard deviation). A zero R_d counts as false when
     the added coordinates differ; distances below 1e-9 σ count as zero (rounding noise of exact repeats).
+    With ``stop_below``, the search ends at the first d whose fraction is below it (later entries NaN).
     """
     s = np.asarray(series, dtype=float)
     sigma = float(np.std(s))
@@ -172,6 +182,8 @@ def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rt
         rd1 = np.sqrt(rd**2 + extra**2)
         crit2 = (rd1 / sigma > atol) if sigma > 0 else np.zeros(n_pts, bool)
         out[d - 1] = float(np.mean(crit1 | crit2))
+        if stop_below is not None and out[d - 1] < stop_below:
+            break
     return out
 
 
@@ -191,8 +203,9 @@ def estimate_embedding(series: np.ndarray, settings: EmbeddingSettings | None = 
     if st.mode == "fixed" and not curves:
         return EmbeddingResult(st.tau, st.m, np.empty(0), np.empty(0), "fixed")
     mi = mutual_information(s, st.max_tau, st.mi_bins)
+    stop_below = st.fnn_fraction if st.fnn_curve == "to_m" else None
     if st.mode == "fixed":
-        fnn = false_nearest_neighbours(s, st.tau, st.max_dim, st.fnn_rtol, st.fnn_atol)
+        fnn = false_nearest_neighbours(s, st.tau, st.max_dim, st.fnn_rtol, st.fnn_atol, stop_below)
         return EmbeddingResult(st.tau, st.m, mi, fnn, "fixed")
     tau = first_local_minimum(mi)
     tau_method = "mi"
@@ -201,7 +214,7 @@ def estimate_embedding(series: np.ndarray, settings: EmbeddingSettings | None = 
         tau_method = "acf"
     if tau is None:
         tau, tau_method = st.max_tau, "max_tau"
-    fnn = false_nearest_neighbours(s, tau, st.max_dim, st.fnn_rtol, st.fnn_atol)
+    fnn = false_nearest_neighbours(s, tau, st.max_dim, st.fnn_rtol, st.fnn_atol, stop_below)
     below = np.nonzero(fnn < st.fnn_fraction)[0]
     if below.size:
         m, m_method = int(below[0]) + 1, "fnn"
