@@ -13,7 +13,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from bearingrqa.experiment import Thermistor
+from bearingrqa.experiment import Thermistor, write_recording_csv
 
 
 def _snakemake(args, cwd):
@@ -38,7 +38,7 @@ def _recording(path, fs, seconds, f_shaft, seed, temperatures=True):
         therm = Thermistor()
         frame["v_ir"] = therm.voltage(31.5 + 0.01 * rng.normal(size=t.size))
         frame["v_or"] = therm.voltage(29.0 + 0.01 * rng.normal(size=t.size))
-    frame.to_csv(path, index=False, float_format="%.10g")
+    write_recording_csv(frame, path)
 
 
 @pytest.fixture(scope="module")

@@ -250,3 +250,47 @@ def test_antialias_filter_suppresses_tones_above_nyquist():
     alias = spec[np.argmin(np.abs(f - 362.5))]
     kept = spec[np.argmin(np.abs(f - 200.0))]
     assert alias / kept < 1e-3
+
+
+def _accel_branching(x, y, vx, vy, ph, geo, ccl, prm):
+    """The acceleration as a loop that branches on each ball (the kernel's reference): same expressions, same order."""
+    qx = qy = 0.0
+    for j in range(ccl.size):
+        d = x * geo[0, j] + y * geo[1, j] - ccl[j] - geo[2, j] - geo[3, j]
+        if d > 0.0:
+            q = prm[1] * d * math.sqrt(d) if prm[2] == 1.5 else prm[1] * d ** prm[2]
+            qx += q * geo[0, j]
+            qy += q * geo[1, j]
+    return ((prm[7] + prm[9] * ph[3, 0] - prm[5] * vx - qx) / prm[0],
+            (prm[8] + prm[9] * ph[3, 1] - prm[6] * vy - qy) / prm[0])
+
+
+@pytest.mark.parametrize("gamma", [1.5, 10.0 / 9.0])
+def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
+    """The kernel visits only the balls in contact (one bit each): bit for bit the plain loop's forces, from no
+    ball to all 64 in contact."""
+    from bearingrqa.model.kernel import _accel, _ball_geometry
+
+    rng = np.random.default_rng(7)
+    for n_balls in (26, 64):
+        a = 2 * np.pi * np.arange(n_balls) / n_balls
+        consts = [np.cos(a), np.sin(a), np.cos(19 * a + 0.3), np.sin(19 * a + 0.3), np.cos(28 * a), np.sin(28 * a)]
+        prm = np.array([1.9, 7.1e9, gamma, 0.2e-6, 0.1e-6, 310.0, 290.0, 0.0, -1000.0, 3.0])
+        seen = set()
+        for _ in range(300):
+            ph = rng.normal(size=(4, 2))
+            ph /= np.hypot(ph[:, :1], ph[:, 1:])
+            geo = np.empty((4, n_balls))
+            _ball_geometry(ph, *consts, prm[3], prm[4], geo)
+            ccl = rng.uniform(rng.choice([-200e-6, -5e-6, 35e-6]), 40e-6, n_balls)  # all, some or no balls touch
+            x, y = rng.normal(0, 2e-5, 2)
+            vx, vy = rng.normal(0, 1e-3, 2)
+            assert _accel(x, y, vx, vy, ph, geo, ccl, prm, gamma == 1.5) == _accel_branching(x, y, vx, vy, ph, geo,
+                                                                                               ccl, prm)
+            seen.add(int(np.sum(x * geo[0] + y * geo[1] - ccl - geo[2] - geo[3] > 0)))
+        assert min(seen) == 0 and max(seen) >= 3 * n_balls // 4
+
+
+def test_more_balls_than_contact_bits_is_refused():
+    with pytest.raises(ValueError, match="balls_per_row"):
+        simulate(ModelParams.from_config(MODEL, {**BEARING, "balls_per_row": 33}, 20.0, 30.0), revolutions=1)

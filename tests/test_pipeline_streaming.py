@@ -20,6 +20,7 @@ from bearingrqa.experiment import (
     rqa_dataset,
     rqa_windows_file,
     windows,
+    write_recording_csv,
 )
 from bearingrqa.plots import TemperatureTrace
 from bearingrqa.rqa import OUTPUTS, EmbeddingSettings, RQASettings, estimate_embedding
@@ -38,8 +39,7 @@ def write_csv(path, n, fs, seed=0, temperatures=True):
         therm = Thermistor()
         frame["v_ir"] = therm.voltage(33.0 + 0.01 * rng.normal(size=n) + t / t[-1])
         frame["v_or"] = therm.voltage(30.5 + 0.01 * rng.normal(size=n))
-    frame.to_csv(path, index=False, float_format="%.10g")
-    return path
+    return write_recording_csv(frame, path)  # the rig's writer: the bytes of to_csv(float_format="%.10g")
 
 
 def test_prepare_recording_equals_the_in_memory_chain(tmp_path):

@@ -22,8 +22,11 @@ import math
 import numpy as np
 from numba import njit
 
+from bearingrqa._bits import U0, U1, cttz
+
 # phasor slots: 0 cage, 1 outer waviness, 2 inner waviness, 3 shaft
 _NPH = 4
+MAX_BALLS = 64  # the balls' contact bits fit one uint64
 
 
 @njit(cache=True, inline="always")
@@ -37,40 +40,60 @@ def _store_state(row, x, y, vx, vy, ax, ay):
     row[5] = ay
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def _accel(x, y, vx, vy, ph, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15):
-    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ) with phasors ``ph`` = [cos θ_k, sin θ_k]."""
-    m = prm[0]
-    stiff = prm[1]
-    gamma = prm[2]
-    uo = prm[3]
-    ui = prm[4]
-    cx = prm[5]
-    cy = prm[6]
-    fx = prm[7]
-    fy = prm[8]
-    unb = prm[9]          # m e ω_s²
+@njit(cache=True, inline="always")
+def _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo):
+    """The per-ball terms at phasors ``ph`` = [cos θ_k, sin θ_k]: ``geo[0]`` = sin ψ_j, ``geo[1]`` = cos ψ_j,
+    ``geo[2]`` = inner waviness w_i, ``geo[3]`` = outer waviness w_o (m). They depend on time alone, so RK4's
+    stages 2 and 3 share one set, and stage 4's set is the next step's stage 1."""
     cth = ph[0, 0]
     sth = ph[0, 1]
     co = ph[1, 0]
     so = ph[1, 1]
     ci = ph[2, 0]
     si = ph[2, 1]
+    for j in range(ca.shape[0]):
+        geo[0, j] = sa[j] * cth + ca[j] * sth
+        geo[1, j] = ca[j] * cth - sa[j] * sth
+        geo[2, j] = ui * (swi[j] * ci + cwi[j] * si)
+        geo[3, j] = uo * (swo[j] * co + cwo[j] * so)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15):
+    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), ball terms ``geo`` (:func:`_ball_geometry`) and shaft
+    phasor ``ph[3]``.
+
+    Few balls touch at a time (1–3 of 26 in the study's sweep), so the contact test runs over all balls
+    without a branch, into one bit per ball of a uint64 (at most ``MAX_BALLS`` = 64, checked by ``simulate``),
+    and only the balls in contact are visited, in ball order: the forces add in the same order as in a loop
+    that branches on each ball, so the same bits.
+    """
+    m = prm[0]
+    stiff = prm[1]
+    gamma = prm[2]
+    cx = prm[5]
+    cy = prm[6]
+    fx = prm[7]
+    fy = prm[8]
+    unb = prm[9]          # m e ω_s²
     qx = 0.0
     qy = 0.0
-    for j in range(ca.shape[0]):
-        spsi = sa[j] * cth + ca[j] * sth
-        cpsi = ca[j] * cth - sa[j] * sth
-        w_o = uo * (swo[j] * co + cwo[j] * so)
-        w_i = ui * (swi[j] * ci + cwi[j] * si)
-        d = x * spsi + y * cpsi - ccl[j] - w_i - w_o
-        if d > 0.0:
-            if fast15:
-                q = stiff * d * math.sqrt(d)
-            else:
-                q = stiff * d**gamma
-            qx += q * spsi
-            qy += q * cpsi
+    contact = U0
+    for j in range(ccl.shape[0]):
+        d = x * geo[0, j] + y * geo[1, j] - ccl[j] - geo[2, j] - geo[3, j]
+        contact |= np.uint64(d > 0.0) << np.uint64(j)
+    while contact != U0:
+        j = cttz(contact)
+        contact &= contact - U1
+        spsi = geo[0, j]
+        cpsi = geo[1, j]
+        d = x * spsi + y * cpsi - ccl[j] - geo[2, j] - geo[3, j]   # the same expression: the same bits
+        if fast15:
+            q = stiff * d * math.sqrt(d)
+        else:
+            q = stiff * d**gamma
+        qx += q * spsi
+        qy += q * cpsi
     ax = (fx + unb * ph[3, 0] - cx * vx - qx) / m
     ay = (fy + unb * ph[3, 1] - cy * vy - qy) / m
     return ax, ay
@@ -100,6 +123,11 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
     requested sample (the Python wrapper guarantees both).
     """
     fast15 = prm[2] == 1.5
+    uo = prm[3]
+    ui = prm[4]
+    geo = np.empty((4, ca.shape[0]))      # ball terms at t (stage 1)
+    geo_h = np.empty((4, ca.shape[0]))    # at t + h/2 (stages 2 and 3)
+    geo_1 = np.empty((4, ca.shape[0]))    # at t + h (stage 4; copied to geo for the next step)
     ph = np.empty((_NPH, 2))
     ph_h = np.empty((_NPH, 2))
     ph_1 = np.empty((_NPH, 2))
@@ -126,7 +154,8 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
                 a = omegas[k] * t
                 ph[k, 0] = math.cos(a)
                 ph[k, 1] = math.sin(a)
-        ax1, ay1 = _accel(x, y, vx, vy, ph, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+            _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo)
+        ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15)
         # --- recording at t = i h
         if n_p > 0 and i >= p_start and (i - p_start) % p_every == 0:
             k = (i - p_start) // p_every
@@ -161,21 +190,23 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         # --- RK4 step from t to t + h
         _rotate(ph, rot, ph_h)
         _rotate(ph_h, rot, ph_1)
+        _ball_geometry(ph_h, ca, sa, cwo, swo, cwi, swi, uo, ui, geo_h)
+        _ball_geometry(ph_1, ca, sa, cwo, swo, cwi, swi, uo, ui, geo_1)
         x2 = x + hh * vx
         y2 = y + hh * vy
         vx2 = vx + hh * ax1
         vy2 = vy + hh * ay1
-        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, geo_h, ccl, prm, fast15)
         x3 = x + hh * vx2
         y3 = y + hh * vy2
         vx3 = vx + hh * ax2
         vy3 = vy + hh * ay2
-        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, geo_h, ccl, prm, fast15)
         x4 = x + h * vx3
         y4 = y + h * vy3
         vx4 = vx + h * ax3
         vy4 = vy + h * ay3
-        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, ca, sa, cwo, swo, cwi, swi, ccl, prm, fast15)
+        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, geo_1, ccl, prm, fast15)
         x += h / 6.0 * (vx + 2.0 * vx2 + 2.0 * vx3 + vx4)
         y += h / 6.0 * (vy + 2.0 * vy2 + 2.0 * vy3 + vy4)
         vx += h / 6.0 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4)
@@ -183,4 +214,7 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         for k in range(_NPH):
             ph[k, 0] = ph_1[k, 0]
             ph[k, 1] = ph_1[k, 1]
+        for k in range(4):                  # a copy, not a swap of the arrays: ~10 % faster (aliasing)
+            for j in range(ca.shape[0]):
+                geo[k, j] = geo_1[k, j]
     return poinc, sens, dense

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-from bearingrqa.model.kernel import integrate_rk4
+from bearingrqa.model.kernel import MAX_BALLS, integrate_rk4
 from bearingrqa.model.params import ModelParams
 
 # Anti-aliasing FIR (Kaiser-windowed sinc), applied inside the kernel at the step rate.
@@ -125,6 +125,8 @@ def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int 
     the initial (x, y, ẋ, ẏ).
     """
     p = params
+    if p.n_balls > MAX_BALLS:
+        raise ValueError(f"bearing.balls_per_row: {p.n_balls} balls; the model kernel takes at most {MAX_BALLS}")
     plan = plan_steps(p.speed_hz, max_step_s, sensor_rate_hz)
     h = plan.step_s
     taps = antialias_fir(plan.decimation) if fir_taps is None else np.asarray(fir_taps, dtype=float)

@@ -18,37 +18,11 @@ from llvmlite import ir
 from numba import types
 from numba.extending import intrinsic
 
+from bearingrqa._bits import U0, U1, cttz, popcount  # noqa: F401  (the kernels' bit primitives, re-exported)
+
 NORM_MAX = 0
 NORM_EUCLIDEAN = 1
 TILE = 512  # columns per distance tile: 4 KiB of accumulators, in L1
-
-U0 = np.uint64(0)
-U1 = np.uint64(1)
-
-
-@intrinsic
-def popcount(typingctx, x):
-    """LLVM ``ctpop`` on a uint64 (POPCNT; vectorised by LLVM inside loops)."""
-    if x != types.uint64:
-        return None
-
-    def codegen(context, builder, signature, args):
-        return builder.ctpop(args[0])
-
-    return types.uint64(types.uint64), codegen
-
-
-@intrinsic
-def cttz(typingctx, x):
-    """LLVM ``cttz``: index of the lowest set bit of a non-zero uint64."""
-    if x != types.uint64:
-        return None
-
-    def codegen(context, builder, signature, args):
-        return builder.cttz(args[0], ir.Constant(ir.IntType(1), 0))
-
-    return types.uint64(types.uint64), codegen
-
 
 @intrinsic
 def leq_mask(typingctx, acc, offset, threshold):
