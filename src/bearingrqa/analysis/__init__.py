@@ -1,16 +1,21 @@
 """Analyses of the RQA cubes (SPEC §11 and after): the sensitivity table (Table 7.10).
 
-Modules: ``sensitivity`` (quadratic fits over clearance, hits in the normal class, Table 7.10), ``features``
-(classical vibration indicators of windows beside their RQA, per recording, SPEC §14), ``monitoring`` (grouped
-cross-validation of clearance models on those features, against dummies, with bootstrap intervals),
-``significance`` (findings against chance, SPEC §13: permutation nulls, noise chance levels, bootstrap intervals,
-effect sizes, the study's Table 7.10 against its design, the three-way verdict), ``model_verdicts`` (the model
-page's three statistics and their null), ``damping_scan`` (the damping-law scan).
+Modules: ``settings`` (what the workflow reads to lay out its jobs; light), ``sensitivity`` (quadratic fits over
+clearance, hits in the normal class, Table 7.10), ``features`` (classical vibration indicators of windows beside
+their RQA, per recording, SPEC §14), ``monitoring`` (grouped cross-validation of clearance models on those
+features, against dummies, with bootstrap intervals), ``significance`` (findings against chance, SPEC §13:
+permutation nulls, noise chance levels, bootstrap intervals, effect sizes, the study's Table 7.10 against its
+design, the three-way verdict), ``model_verdicts`` (the model page's three statistics and their null),
+``damping_scan`` (the damping-law scan).
 """
 
 from bearingrqa._faces import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
+    "settings": (
+        "BASES", "COMPARISON_STEM", "DampingScanSettings", "RobustnessSettings", "SCAN_AXES", "fit_names",
+        "table_stems",
+    ),
     "features": (
         "GROUPS", "IndicatorSettings", "RQA_FEATURES", "SIGNALS", "STATISTICS", "band_energy", "characteristic_lines",
         "envelope_spectrum", "feature_table", "feature_units", "features_dataset", "indicator_units", "line_bins",
@@ -23,13 +28,13 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "make_dummy", "make_model", "metric_draws", "scopes", "task_target",
     ),
     "sensitivity": (
-        "BASES", "COMPARISON_STEM", "SensitivitySettings", "TABLE_QUANTIFIERS", "analyse", "clearance_x",
-        "comparison_table", "fit_names", "hit_mask", "is_hit", "middle_slice", "quadratic_fit", "quadratic_fits",
-        "sensitivity_table", "study_table_7_10", "table_stems", "top_quantifiers", "vertex", "window_statistics",
+        "SensitivitySettings", "TABLE_QUANTIFIERS", "analyse", "clearance_x",
+        "comparison_table", "hit_mask", "is_hit", "middle_slice", "quadratic_fit", "quadratic_fits",
+        "sensitivity_table", "study_table_7_10", "top_quantifiers", "vertex", "window_statistics",
         "window_values", "write_tables",
     ),
     "significance": (
-        "FINDING_KEYS", "MEAN_TOLERANCE_PP", "STUDY_TOP", "VERDICTS", "RobustnessSettings", "bootstrap_means",
+        "FINDING_KEYS", "MEAN_TOLERANCE_PP", "STUDY_TOP", "VERDICTS", "bootstrap_means",
         "cells_table", "chance_text", "effect_size_table", "eta_squared", "eta_squared_null", "experiment_chance",
         "finding_key", "headline_table", "hit_tables", "largest_effects", "load_chance", "model_chance",
         "noise_chance_tables", "noise_hit_rate", "p_values", "permutation_null", "sensitivity_chance",
@@ -41,7 +46,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "model_shares", "permute_along_ric", "poincare_spread", "step_location",
     ),
     "damping_scan": (
-        "DampingScanSettings", "SCAN_AXES", "SCAN_AXIS_LABELS", "gather", "point_config", "region_text", "scan",
+        "SCAN_AXIS_LABELS", "gather", "point_config", "region_text", "scan",
         "scan_dataset", "scan_table",
     ),
 })

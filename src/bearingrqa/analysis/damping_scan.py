@@ -12,11 +12,9 @@ the main sweep; each speed records at least enough revolutions for one analysis 
 from __future__ import annotations
 
 import copy
-import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -24,92 +22,15 @@ import pandas as pd
 import xarray as xr
 
 from bearingrqa.analysis.model_verdicts import MODEL_STATISTICS, criterion_met, model_null, model_shares
+from bearingrqa.analysis.settings import SCAN_AXES, DampingScanSettings
 from bearingrqa.analysis.significance import three_way_verdict
 
-SCAN_AXES = ("c0_Ns_per_m", "k_ric", "force_y_N", "waviness_scale")
 SCAN_AXIS_UNITS = {"c0_Ns_per_m": "N s/m", "k_ric": "1", "force_y_N": "N", "waviness_scale": "1"}
 SCAN_AXIS_LABELS = {"c0_Ns_per_m": "damping c0 (N·s/m)", "k_ric": "clearance slope k_ric (1)",
                "force_y_N": "vertical load F_y (N)", "waviness_scale": "waviness amplitude factor (1)"}
-MIN_SCAN_CLEARANCES = 3
 #: Samples for the embedding step in fixed mode: it returns the configured τ, m whatever this is (the FNN curve it
 #: also computes for the reports is not used by the scan), so the scan keeps it short.
 FIXED_MODE_HEAD_SAMPLES = 500
-
-
-def _config_error(message: str):
-    from bearingrqa.config import ConfigError
-
-    return ConfigError(message)
-
-
-@dataclass(frozen=True)
-class DampingScanSettings:
-    """Config section ``robustness.damping_scan`` resolved against the model config."""
-
-    c0_Ns_per_m: tuple[float, ...]
-    k_ric: tuple[float, ...]
-    force_y_N: tuple[float, ...]
-    waviness_scale: tuple[float, ...]
-    speeds_hz: tuple[float, ...]
-    ric_um: tuple[float, ...]
-    revolutions: int
-    permutations: int
-    jobs: int
-    alpha: float = 0.05
-
-    @classmethod
-    def from_config(cls, config: dict[str, Any]) -> DampingScanSettings:
-        """Empty ``force_y_N`` / ``waviness_scale`` / ``speeds_hz`` = the model's own value(s); ``revolutions``
-        null = ``model.integration.revolutions``. Every damping law of the grid must stay ≥ 0 N·s/m."""
-        from bearingrqa.model import damping_coefficient, ric_values_um
-
-        sec = config["robustness"]["damping_scan"]
-        model = config["model"]
-        axes = {
-            "c0_Ns_per_m": tuple(float(v) for v in sec["c0_Ns_per_m"]),
-            "k_ric": tuple(float(v) for v in sec["k_ric"]),
-            "force_y_N": tuple(float(v) for v in sec["force_y_N"]) or (float(model["force_y_N"]),),
-            "waviness_scale": tuple(float(v) for v in sec["waviness_scale"]) or (1.0,),
-        }
-        for name, values in axes.items():
-            if not values:
-                raise _config_error(f"config key 'robustness.damping_scan.{name}' must list at least one value")
-            if len(set(values)) != len(values):
-                raise _config_error(f"config key 'robustness.damping_scan.{name}' = {list(values)} has duplicates")
-        speeds = tuple(float(v) for v in sec["speeds_hz"]) or tuple(float(v) for v in model["sweep"]["speeds_hz"])
-        sweep = ric_values_um(model["sweep"])
-        n_max = int(sec["ric_points"])
-        if n_max < MIN_SCAN_CLEARANCES:
-            raise _config_error(f"config key 'robustness.damping_scan.ric_points' = {n_max} must be ≥ "
-                                f"{MIN_SCAN_CLEARANCES}")
-        stride = max(1, math.ceil(sweep.size / n_max))
-        rics = tuple(float(r) for r in sweep[::stride])
-        revs = sec.get("revolutions")
-        revs = int(model["integration"]["revolutions"] if revs is None else revs)
-        for c0, k in itertools.product(axes["c0_Ns_per_m"], axes["k_ric"]):
-            law = dict(model["damping"], c0_Ns_per_m=c0, k_ric=k)
-            for ric, speed in itertools.product((min(rics), max(rics)), speeds):
-                try:
-                    damping_coefficient(law, ric, speed)
-                except ValueError as err:
-                    raise _config_error(f"config key 'robustness.damping_scan.k_ric' = {k} with c0 = {c0:g} N·s/m: "
-                                        f"{err}") from None
-        return cls(**axes, speeds_hz=speeds, ric_um=rics, revolutions=revs,
-                   permutations=int(sec["permutations"]), jobs=int(sec["jobs"]),
-                   alpha=float(config["robustness"]["alpha"]))
-
-    def grid(self) -> pd.DataFrame:
-        """One row per scan point (index ``point``), columns :data:`SCAN_AXES`."""
-        rows = list(itertools.product(*(getattr(self, a) for a in SCAN_AXES)))
-        return pd.DataFrame(rows, columns=list(SCAN_AXES)).rename_axis("point")
-
-    def part(self, k: int) -> pd.DataFrame:
-        """The points of job ``k`` of ``jobs`` (round robin, so every job gets small and large damping)."""
-        grid = self.grid()
-        return grid.iloc[k::self.jobs]
-
-    def n_parts(self) -> int:
-        return min(self.jobs, len(self.grid()))
 
 
 def point_config(config: dict[str, Any], point: dict[str, float], revolutions: int) -> dict[str, Any]:

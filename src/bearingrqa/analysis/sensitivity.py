@@ -25,16 +25,15 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from bearingrqa.analysis.settings import BASES, COMPARISON_STEM, MIN_CLEARANCES, TABLE_STEM, fit_names
 from bearingrqa.rqa import QUANTIFIERS
 
 #: Quantifiers of Table 7.10: all but RR, which the fixed-recurrence-rate threshold holds constant.
 TABLE_QUANTIFIERS = tuple(q for q in QUANTIFIERS if q != "RR")
 #: Clearance bases of the fits and the per-recording cube variable that gives each point's x (µm).
-BASES = ("mounted", "operating")
 BASIS_VARIABLE = {"mounted": "mounted_ric_um", "operating": "operating_ric_um"}
 #: A quadratic needs three points: fewer clearances overall ⇒ the analysis is skipped, fewer for one
 #: bearing ⇒ that bearing is left out of the share (and counted).
-MIN_CLEARANCES = 3
 #: Vertices within this distance (µm) of a class bound count as inside (the bounds are inclusive).
 BOUND_TOLERANCE_UM = 1e-9
 
@@ -77,11 +76,6 @@ def middle_slice(n_clearances: int, middle: int) -> slice:
     k = min(middle, n_clearances)
     start = (n_clearances - k) // 2
     return slice(start, start + k)
-
-
-def fit_names(n_clearances: int, middle: int) -> tuple[str, str]:
-    """(fit (b), fit (a)) names, headline first: e.g. ``('middle4', 'all6')`` for 6 clearances, middle 4."""
-    return f"middle{min(middle, n_clearances)}", f"all{n_clearances}"
 
 
 def skip_reason(n_clearances: int) -> str | None:
@@ -446,13 +440,6 @@ def comparison_table(run: pd.DataFrame, study: pd.DataFrame | None = None) -> pd
 
 # ---- writing ---------------------------------------------------------------------------------------------
 
-TABLE_STEM = "table7_10_sensitivity_{fit}_{basis}"
-COMPARISON_STEM = "table7_10_study_vs_run"
-
-
-def table_stems(fits: Sequence[str]) -> list[str]:
-    """File stems (no folder, no suffix) of the sensitivity tables, headline fit first, mounted before operating."""
-    return [TABLE_STEM.format(fit=fit, basis=basis) for fit in fits for basis in BASES]
 
 
 def write_tables(result: xr.Dataset, tables_dir: str | Path) -> list[Path]:

@@ -20,7 +20,6 @@ import json
 import math
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +38,6 @@ from bearingrqa.analysis.model_verdicts import (
 )
 from bearingrqa.analysis.sensitivity import (
     BASES,
-    MIN_CLEARANCES,
     TABLE_QUANTIFIERS,
     SensitivitySettings,
     _clearance_x,
@@ -53,11 +51,10 @@ from bearingrqa.analysis.sensitivity import (
     window_statistics,
     window_values,
 )
+from bearingrqa.analysis.settings import RobustnessSettings
 from bearingrqa.atomic import write_text
 
 #: SeedSequence spawn key of this stage (issue 13) and its independent streams.
-SPAWN_KEY = 13_013
-STREAMS = {"permutation": 1, "noise": 2, "bootstrap": 3, "effect_size": 4, "study": 5, "model": 6, "scan": 7}
 MIN_BEARINGS = 2
 #: The sensitivity page's criteria (docs/report.md), shared with notebooks/sensitivity.ipynb.
 MEAN_TOLERANCE_PP = 10.0
@@ -67,70 +64,6 @@ VERDICTS = ("reproduced", "not reproduced", "indistinguishable from chance", "no
 
 
 # ---- settings -------------------------------------------------------------------------------------------
-
-
-def _require(section: dict[str, Any], key: str, kind: type, low: float | None = None, high: float | None = None,
-             prefix: str = "robustness"):
-    """``section[key]`` as ``kind``, with a ConfigError-style message naming the dotted key otherwise."""
-    from bearingrqa.config import ConfigError
-
-    name = f"{prefix}.{key}"
-    if key not in section:
-        raise ConfigError(f"config section '{prefix}' lacks the key '{key}'")
-    value = section[key]
-    if kind is int and (isinstance(value, bool) or not float(value).is_integer()):
-        raise ConfigError(f"config key '{name}' = {value!r} must be an integer")
-    value = kind(value)
-    if (low is not None and value < low) or (high is not None and value > high):
-        raise ConfigError(f"config key '{name}' = {value!r} is out of range: allowed {low} ≤ value ≤ {high}")
-    return value
-
-
-@dataclass(frozen=True)
-class RobustnessSettings:
-    """Config section ``robustness`` (numbers of draws, α, the study's design); seed from ``robustness.seed``
-    or, if null, the top-level ``seed``."""
-
-    seed: int = 2309
-    alpha: float = 0.05
-    permutations: int = 1000
-    noise_draws: int = 2000
-    bootstrap: int = 1000
-    model_permutations: int = 1000
-    study_bearings: int = 10
-    study_ric_um: tuple[float, ...] = (8.0, 16.0, 25.0, 32.0, 40.0, 48.0)
-    study_mounted_sd_um: float = 1.0
-    study_draws: int = 2000
-
-    @classmethod
-    def from_config(cls, config: dict[str, Any]) -> RobustnessSettings:
-        sec = config["robustness"]
-        design = sec["study_design"]
-        seed = config["seed"] if sec.get("seed") is None else sec["seed"]
-        ric = tuple(float(r) for r in design["ric_um"])
-        if len(ric) < MIN_CLEARANCES or np.any(np.diff(ric) <= 0):
-            from bearingrqa.config import ConfigError
-
-            raise ConfigError(f"config key 'robustness.study_design.ric_um' = {list(ric)} must list ≥ 3 increasing "
-                              "clearances (µm)")
-        return cls(
-            seed=int(seed),
-            alpha=_require(sec, "alpha", float, 1e-6, 0.5),
-            permutations=_require(sec, "permutations", int, 1, 1_000_000),
-            noise_draws=_require(sec, "noise_draws", int, 1, 1_000_000),
-            bootstrap=_require(sec, "bootstrap", int, 1, 1_000_000),
-            model_permutations=_require(sec, "model_permutations", int, 1, 1_000_000),
-            study_bearings=_require(design, "bearings", int, 1, 1000, "robustness.study_design"),
-            study_ric_um=ric,
-            study_mounted_sd_um=_require(design, "mounted_ric_sd_um", float, 0.0, 100.0, "robustness.study_design"),
-            study_draws=_require(design, "draws", int, 1, 1_000_000, "robustness.study_design"),
-        )
-
-    def rng(self, stream: str, *key: int) -> np.random.Generator:
-        """The seeded generator of one stream (permutation, noise, bootstrap, effect_size, study, model, scan),
-        optionally sub-keyed (e.g. the scan's point index, so a point's draws do not depend on the job split)."""
-        return np.random.default_rng(np.random.SeedSequence(
-            self.seed, spawn_key=(SPAWN_KEY, STREAMS[stream], *(int(k) for k in key))))
 
 
 # ---- array core ---------------------------------------------------------------------------------------------

@@ -2,7 +2,8 @@
 generates them, the thermal clearance chain, the preprocessing (whole-series and streamed) and the
 per-recording pipeline from a CSV to windows and RQA files.
 
-Modules: ``recordings`` (schema, manifest, chunked reading), ``rig`` (virtual test rig, generated data),
+Modules: ``recordings`` (schema, manifest, chunked reading), ``design`` (the plan of recordings and their
+file names), ``rig`` (virtual test rig, generated data),
 ``thermal`` (thermistor divider, operating clearance), ``signal`` (preprocessing chain), ``streaming``
 (the same chain block by block), ``pipeline`` (recording → windows → RQA files),
 ``validation`` (schema checks and summary of a recording in one pass), ``batching`` (recordings packed
@@ -16,10 +17,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "RecordingError", "TRUTH_PREFIX", "iter_recording", "manifest_row", "read_manifest", "read_recording",
         "scan_recording",
     ),
-    "rig": (
-        "draw_bearing", "generate_recording", "housing_transfer", "plan", "recording_csv_text", "recording_filename",
-        "write_recording_csv",
-    ),
+    "design": ("PlannedRecording", "bearing_label", "plan", "recording_filename"),
+    "rig": ("draw_bearing", "generate_recording", "housing_transfer", "recording_csv_text", "write_recording_csv"),
     "thermal": (
         "RingTemperatureMeans", "Thermistor", "clearance_reduction_tables", "clearance_reduction_um",
         "operating_clearance", "ring_temperature_difference", "study_delta_t", "study_delta_t_at",

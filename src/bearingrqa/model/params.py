@@ -128,3 +128,10 @@ class ModelParams:
         out["model_omega_c_rad_s"] = self.omega_c
         out["damping_note"] = DAMPING_ASSUMPTION
         return out
+
+
+def ric_values_um(sweep_cfg: dict[str, Any]) -> np.ndarray:
+    """RIC grid (µm) from start/stop/step, stop included, rounded to 1e-9 µm against float drift."""
+    start, stop, step = (float(sweep_cfg[k]) for k in ("ric_start_um", "ric_stop_um", "ric_step_um"))
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    return np.round(start + step * np.arange(n), 9)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -11,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from bearingrqa.cube import provenance_attrs
-from bearingrqa.model.params import DAMPING_ASSUMPTION, ModelParams
+from bearingrqa.model.params import DAMPING_ASSUMPTION, ModelParams, ric_values_um
 from bearingrqa.model.solver import ANTIALIAS_CUTOFF, ANTIALIAS_KAISER_BETA, SimulationResult, simulate
 
 _POINCARE_VARS = {  # result column -> (variable name, units, long name)
@@ -22,13 +21,6 @@ _POINCARE_VARS = {  # result column -> (variable name, units, long name)
     "ax": ("poincare_ax", "m/s2", "horizontal acceleration at t_tr + k/f_s"),
     "ay": ("poincare_ay", "m/s2", "vertical acceleration at t_tr + k/f_s"),
 }
-
-
-def ric_values_um(sweep_cfg: dict[str, Any]) -> np.ndarray:
-    """RIC grid (µm) from start/stop/step, stop included, rounded to 1e-9 µm against float drift."""
-    start, stop, step = (float(sweep_cfg[k]) for k in ("ric_start_um", "ric_stop_um", "ric_step_um"))
-    n = int(math.floor((stop - start) / step + 1e-9)) + 1
-    return np.round(start + step * np.arange(n), 9)
 
 
 def integration_kwargs(model_cfg: dict[str, Any]) -> dict[str, float | int]:

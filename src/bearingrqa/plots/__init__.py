@@ -1,14 +1,16 @@
 """Figures of the study (SPEC §12), one module per family, one style for all.
 
-Modules: ``style`` (style, titles, saving), ``model`` (Figs 7.2–7.14), ``recurrence`` (recurrence-plot
-panels), ``experiment`` (Figs 7.16–7.38, Table 4.1), ``sensitivity`` (Figs 7.39–7.43), ``robustness`` (findings against
-chance: null distributions, effect sizes, damping-law phase diagrams), ``monitoring`` (clearance monitoring: predicted
-vs true, confusion matrices, importance, amplitude).
+Modules: ``catalogue`` (figure stems and the recordings the figures show; no matplotlib), ``style`` (style,
+titles, saving), ``model`` (Figs 7.2–7.14), ``recurrence`` (recurrence-plot panels), ``experiment`` (Figs
+7.16–7.38, Table 4.1), ``sensitivity`` (Figs 7.39–7.43), ``robustness`` (findings against chance: null
+distributions, effect sizes, damping-law phase diagrams), ``monitoring`` (clearance monitoring: predicted vs true,
+confusion matrices, importance, amplitude).
 """
 
 from bearingrqa._faces import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
+    "catalogue": ("FIGURE_STEMS", "STUDY_FIGURES", "FigureCases", "figure_cases", "nearest",),
     "style": (
         "MEASUREMENT_SHADE", "QUANTIFIER_LABELS", "apply_style", "figure_title", "nanmean_std", "new_figure",
         "quantifier_label", "save_figure", "speed_colours",
@@ -16,13 +18,13 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
     "model": ("bifurcation_figure", "fft_figure", "orbit_figure",),
     "recurrence": ("plot_recurrence", "plot_recurrence_panels",),
     "experiment": (
-        "RingTemperatures", "TemperatureTrace", "figure_cases", "model_quantifier_figure", "nearest",
+        "RingTemperatures", "TemperatureTrace", "model_quantifier_figure",
         "normalised_series_figure", "one_window_table", "quantifier_vs_ric", "recurrence_figure",
         "recurrence_of_window", "temperature_figure",
     ),
-    "sensitivity": ("STUDY_FIGURES", "figure_case", "quantifier_fit_figure",),
+    "sensitivity": ("figure_case", "quantifier_fit_figure",),
     "monitoring": (
         "amplitude_figure", "confusion_figure", "importance_figure", "not_assessed_figure", "predicted_vs_true_figure",
     ),
-    "robustness": ("FIGURE_STEMS", "damping_phase_figure", "effect_size_figure", "sensitivity_null_figure",),
+    "robustness": ("damping_phase_figure", "effect_size_figure", "sensitivity_null_figure",),
 })

@@ -13,8 +13,6 @@ from bearingrqa.plots.style import figure_title, new_figure
 
 STATISTIC_TITLES = {"model_quiet_band": "quiet band up to 30 µm", "model_step_30um": "step of the spread near 30 µm",
                     "model_minima_30um": "quantifier minima near 30 µm"}
-FIGURE_STEMS = {"model_quiet_band": "robustness_damping_quiet_band", "model_step_30um": "robustness_damping_step",
-                "model_minima_30um": "robustness_damping_minima"}
 
 
 def _edges(values: np.ndarray, log: bool) -> np.ndarray:

@@ -12,8 +12,6 @@ import xarray as xr
 from bearingrqa.analysis import BASES
 from bearingrqa.plots.style import MEASUREMENT_SHADE, QUANTIFIER_LABELS, figure_title, new_figure, quantifier_label
 
-#: The study's figures: number → quantifier, all for Bearing 1 at 10 Hz (thesis §7.4.3).
-STUDY_FIGURES = {"7.39": "L", "7.40": "ENTR", "7.41": "LAM", "7.42": "TT", "7.43": "RPDE"}
 STUDY_SPEED_HZ = 10.0
 FIT_COLOURS = ("tab:red", "tab:blue")  # fit (b) = headline, fit (a)
 BASIS_LABELS = {"mounted": "mounted RIC", "operating": "operating RIC (mounted − ΔRIC)"}

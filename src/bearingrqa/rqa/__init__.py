@@ -1,9 +1,9 @@
 """Recurrence quantification (SPEC §7–§9): delay embedding, fixed-recurrence-rate recurrence plots and
 the 13 RQA values of a window.
 
-Modules: ``embedding`` (τ from mutual information, m from false nearest neighbours), ``recurrence``
-(distances, threshold, bit-packed plots), ``quantifiers`` (RQA of windows); ``_kernels``, ``_simd`` and
-``_network`` (numba kernels) and ``_engine`` (a window from the kernels, threads).
+Modules: ``names`` (the outputs' names), ``embedding`` (τ from mutual information, m from false nearest
+neighbours), ``recurrence`` (distances, threshold, bit-packed plots), ``quantifiers`` (RQA of windows);
+``_kernels``, ``_simd`` and ``_network`` (numba kernels) and ``_engine`` (a window from the kernels, threads).
 """
 
 from bearingrqa._faces import lazy_exports
@@ -17,8 +17,9 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "NORMS", "RecurrenceSettings", "distance_matrix", "fixed_rate_threshold", "n_pairs", "pack_rows",
         "recurrence_bits", "recurrence_matrix", "theiler_mask", "threshold_rank", "unpack_rows",
     ),
+    "names": ("OUTPUTS", "QUANTIFIERS"),
     "quantifiers": (
-        "EPSILON_SCALES", "OUTPUTS", "QUANTIFIERS", "RQASettings", "THRESHOLDS", "rqa_from_matrix", "rqa_window",
+        "EPSILON_SCALES", "RQASettings", "THRESHOLDS", "rqa_from_matrix", "rqa_window",
         "rqa_windows", "settings_attrs",
     ),
 })

@@ -25,10 +25,8 @@ import numpy as np
 
 from bearingrqa.rqa import _kernels as K
 from bearingrqa.rqa._engine import window_values
+from bearingrqa.rqa.names import OUTPUTS, QUANTIFIERS
 from bearingrqa.rqa.recurrence import NORMS, _check, n_pairs, pack_rows, theiler_mask
-
-QUANTIFIERS = ("RR", "DET", "L", "L_max", "ENTR", "LAM", "TT", "V_max", "T1", "T2", "RPDE", "CLS", "TRANS")
-OUTPUTS = (*QUANTIFIERS, "epsilon")
 
 _ENTR = {"log_lines": K.ENTR_LOG_LINES, "none": K.ENTR_NONE}
 _RPDE = {"t_max": K.RPDE_T_MAX, "n": K.RPDE_N}
