@@ -1,19 +1,22 @@
 """The library's folders follow the data's way: a lower stage never imports a higher one (issue 11).
 
 Stages, lowest first: the shared modules (``bearing``, ``config``, ``cube``, ``atomic``, ``logs``,
-``_faces``), then ``model`` and ``rqa`` (independent of each other), ``experiment`` (may use both: the rig
+``_faces``, ``_bits``), then ``model`` and ``rqa`` (independent of each other), ``experiment`` (may use both: the rig
 drives the model, the pipeline runs the RQA), ``analysis`` and ``plots``. No library module imports the
 workflow. Every import is found from the source (module level and inside functions), not by running it.
 """
 
 import ast
 import importlib
+import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "bearingrqa"
-SHARED = {"bearing", "config", "cube", "atomic", "logs", "_faces", "__init__"}
+SHARED = {"bearing", "config", "cube", "atomic", "logs", "_faces", "_bits", "__init__"}
 STAGES = ("model", "rqa", "experiment", "analysis", "plots")
 # what each stage may import of the others (the shared modules are open to all)
 ALLOWED = {
@@ -131,3 +134,19 @@ def test_no_exported_name_is_shadowed_by_a_submodule(stage):
     """Importing a submodule sets it as an attribute of its package: an export of the same name would be lost."""
     face = importlib.import_module(f"bearingrqa.{stage}")
     assert set(face.__all__).isdisjoint(face._EXPORTS.values())
+
+
+HEAVY = ("scipy.signal", "scipy.stats", "scipy.spatial", "xarray", "numba", "matplotlib", "netCDF4", "sklearn")
+
+
+def test_parsing_the_workflow_imports_no_heavy_library():
+    """What the Snakefile and the rule files import at parse time, run in a fresh interpreter, loads none of the
+    heavy libraries (each costs 0.4–1.3 s on every snakemake call: dry runs, tests, cluster jobs)."""
+    root = SRC.parents[1]
+    lines = []
+    for smk in [root / "Snakefile", *sorted((root / "workflow" / "rules").glob("*.smk"))]:
+        lines += re.findall(r"^from bearingrqa[\w.]* import [^(\n]+$", smk.read_text(), re.M)
+    assert len(lines) >= 8, lines
+    code = "\n".join([*lines, "import sys", f"print([m for m in {HEAVY!r} if m in sys.modules])"])
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]", out
