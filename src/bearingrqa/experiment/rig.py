@@ -147,8 +147,8 @@ def generate_recording(
 
 def recording_csv_text(frame: pd.DataFrame, digits: int = 10) -> str:
     """The text of ``frame.to_csv(index=False, float_format="%.<digits>g")`` for a frame of finite floats,
-    formatted by one C-level ``%`` over all values: the same bytes, ~10× faster than pandas' per-value
-    formatting (0.3 s of a 12 000-row recording)."""
+    formatted by one C-level ``%`` over all values: the same bytes, ~5× faster than pandas' per-value
+    formatting (0.13 → 0.02 s for a 12 000-row recording)."""
     values = frame.to_numpy(dtype=float)
     if not np.all(np.isfinite(values)):
         raise ValueError("recording_csv_text expects finite values (pandas would write NaN as an empty field)")
