@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from bearingrqa.analysis import RobustnessSettings
 from bearingrqa.analysis.damping_scan import (
     SCAN_AXES,
     DampingScanSettings,
@@ -19,7 +20,6 @@ from bearingrqa.analysis.damping_scan import (
     scan_dataset,
     scan_table,
 )
-from bearingrqa.analysis.significance import RobustnessSettings
 from bearingrqa.model import ModelParams
 
 

@@ -24,6 +24,13 @@ SCAN_AXES = ("c0_Ns_per_m", "k_ric", "force_y_N", "waviness_scale")
 MIN_SCAN_CLEARANCES = 3
 
 
+def _config_error(message: str):
+    """A ``ConfigError`` (imported here, on use: jobs that only read settings need no jsonschema)."""
+    from bearingrqa.config import ConfigError
+
+    return ConfigError(message)
+
+
 def fit_names(n_clearances: int, middle: int) -> tuple[str, str]:
     """(fit (b), fit (a)) names, headline first: e.g. ``('middle4', 'all6')`` for 6 clearances, middle 4."""
     return f"middle{min(middle, n_clearances)}", f"all{n_clearances}"
@@ -37,17 +44,15 @@ def table_stems(fits: Sequence[str]) -> list[str]:
 def _require(section: dict[str, Any], key: str, kind: type, low: float | None = None, high: float | None = None,
              prefix: str = "robustness"):
     """``section[key]`` as ``kind``, with a ConfigError-style message naming the dotted key otherwise."""
-    from bearingrqa.config import ConfigError
-
     name = f"{prefix}.{key}"
     if key not in section:
-        raise ConfigError(f"config section '{prefix}' lacks the key '{key}'")
+        raise _config_error(f"config section '{prefix}' lacks the key '{key}'")
     value = section[key]
     if kind is int and (isinstance(value, bool) or not float(value).is_integer()):
-        raise ConfigError(f"config key '{name}' = {value!r} must be an integer")
+        raise _config_error(f"config key '{name}' = {value!r} must be an integer")
     value = kind(value)
     if (low is not None and value < low) or (high is not None and value > high):
-        raise ConfigError(f"config key '{name}' = {value!r} is out of range: allowed {low} ≤ value ≤ {high}")
+        raise _config_error(f"config key '{name}' = {value!r} is out of range: allowed {low} ≤ value ≤ {high}")
     return value
 
 
@@ -74,10 +79,8 @@ class RobustnessSettings:
         seed = config["seed"] if sec.get("seed") is None else sec["seed"]
         ric = tuple(float(r) for r in design["ric_um"])
         if len(ric) < MIN_CLEARANCES or np.any(np.diff(ric) <= 0):
-            from bearingrqa.config import ConfigError
-
-            raise ConfigError(f"config key 'robustness.study_design.ric_um' = {list(ric)} must list ≥ 3 increasing "
-                              "clearances (µm)")
+            raise _config_error(f"config key 'robustness.study_design.ric_um' = {list(ric)} must list ≥ 3 "
+                                "increasing clearances (µm)")
         return cls(
             seed=int(seed),
             alpha=_require(sec, "alpha", float, 1e-6, 0.5),
@@ -96,12 +99,6 @@ class RobustnessSettings:
         optionally sub-keyed (e.g. the scan's point index, so a point's draws do not depend on the job split)."""
         return np.random.default_rng(np.random.SeedSequence(
             self.seed, spawn_key=(SPAWN_KEY, STREAMS[stream], *(int(k) for k in key))))
-
-
-def _config_error(message: str):
-    from bearingrqa.config import ConfigError
-
-    return ConfigError(message)
 
 
 @dataclass(frozen=True)
