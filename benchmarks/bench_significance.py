@@ -23,15 +23,13 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from bearingrqa.analysis import (
+from bearingrqa.robustness import RobustnessSettings, permutation_null, sensitivity_significance
+from bearingrqa.sensitivity import (
     TABLE_QUANTIFIERS,
-    RobustnessSettings,
     SensitivitySettings,
     clearance_x,
     fit_names,
     middle_slice,
-    permutation_null,
-    sensitivity_significance,
     window_statistics,
 )
 

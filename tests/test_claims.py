@@ -1,4 +1,4 @@
-"""The claims ledger's verdict mechanism (bearingrqa.analysis.criteria) against planted truths, one or more per kind of
+"""The claims ledger's verdict mechanism (bearingrqa.claims.criteria) against planted truths, one or more per kind of
 criterion: a synthetic case where the claim holds by construction gives 'reproduced', one where it fails gives 'not
 reproduced', and pure noise meets an effect claim's criterion only at chance level, so 'reproduced' comes out at about
 the nominal rate α (the rest 'indistinguishable from chance' or 'not reproduced'). For absence claims (insensitivity)
@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bearingrqa.analysis import REGISTRY, ClaimData, ClaimSettings, best_law_null, counts, evaluate
-from bearingrqa.analysis import criteria as K
+from bearingrqa.claims import REGISTRY, ClaimData, ClaimSettings, best_law_null, counts, evaluate
+from bearingrqa.claims import criteria as K
 
 ALPHA = 0.05
 RIC = np.array([8.0, 16.0, 25.0, 32.0, 40.0, 48.0])
@@ -182,7 +182,7 @@ def _printed(cid):
 
 
 def test_printed_table_7_10_row_and_overall_means():
-    from bearingrqa.analysis import study_table_7_10
+    from bearingrqa.sensitivity import study_table_7_10
 
     t = study_table_7_10()
     speeds = t.drop(columns="mean")

@@ -8,8 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bearingrqa.analysis import RobustnessSettings
-from bearingrqa.analysis.damping_scan import (
+from bearingrqa.claims import (
     SCAN_AXES,
     DampingScanSettings,
     gather,
@@ -21,6 +20,7 @@ from bearingrqa.analysis.damping_scan import (
     scan_table,
 )
 from bearingrqa.model import ModelParams
+from bearingrqa.robustness import RobustnessSettings
 
 
 def test_grid_parts_and_clearances(config):

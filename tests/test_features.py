@@ -7,7 +7,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bearingrqa.analysis import (
+from bearingrqa.cube import read_cube, write_cube
+from bearingrqa.experiment import Preprocessing, condition, prepare_recording, resample, rqa_windows_file, windows
+from bearingrqa.monitoring import (
     RQA_FEATURES,
     IndicatorSettings,
     characteristic_lines,
@@ -19,8 +21,6 @@ from bearingrqa.analysis import (
     time_indicators,
     window_indicators,
 )
-from bearingrqa.cube import read_cube, write_cube
-from bearingrqa.experiment import Preprocessing, condition, prepare_recording, resample, rqa_windows_file, windows
 from bearingrqa.rqa import EmbeddingSettings, RQASettings
 
 FS = 1562.5

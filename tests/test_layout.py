@@ -1,9 +1,12 @@
-"""The library's folders follow the data's way: a lower stage never imports a higher one (issue 11).
+"""The library's folders follow the data's way: a lower stage never imports a higher one (issues 11, 27), and no
+module imports, directly or through others, a module that imports it back.
 
-Stages, lowest first: the shared modules (``bearing``, ``config``, ``cube``, ``atomic``, ``logs``,
+Stages, lowest first: the shared modules (``bearing``, ``config``, ``config_keys``, ``cube``, ``atomic``, ``logs``,
 ``_faces``, ``_bits``), then ``model`` and ``rqa`` (independent of each other), ``experiment`` (may use both: the rig
-drives the model, the pipeline runs the RQA), ``analysis`` and ``plots``. No library module imports the
-workflow. Every import is found from the source (module level and inside functions), not by running it.
+drives the model, the pipeline runs the RQA), the analyses in the data's order — ``sensitivity`` (Table 7.10),
+``robustness`` (chance levels and verdicts against chance), ``claims`` (the ledger decides the verdicts) — then
+``monitoring`` (a stage of its own beside them: it reads the experiment only) and ``plots``. No library module
+imports the workflow. Every import is found from the source (module level and inside functions), not by running it.
 """
 
 import ast
@@ -16,41 +19,35 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "bearingrqa"
-SHARED = {"bearing", "config", "cube", "atomic", "logs", "_faces", "_bits", "__init__"}
-STAGES = ("model", "rqa", "experiment", "analysis", "plots")
+SHARED = {"bearing", "config", "config_keys", "cube", "atomic", "logs", "_faces", "_bits", "__init__"}
+STAGES = ("model", "rqa", "experiment", "sensitivity", "robustness", "claims", "monitoring", "plots")
 # what each stage may import of the others (the shared modules are open to all)
 ALLOWED = {
     "model": set(),
     "rqa": set(),
     "experiment": {"model", "rqa"},
-    "analysis": {"model", "rqa", "experiment"},
-    "plots": {"model", "rqa", "experiment", "analysis"},
+    "sensitivity": {"rqa"},
+    "robustness": {"model", "rqa", "experiment", "sensitivity"},
+    "claims": {"model", "rqa", "experiment", "sensitivity", "robustness"},
+    "monitoring": {"model", "rqa", "experiment"},
+    "plots": {"model", "rqa", "experiment", "sensitivity", "robustness", "claims", "monitoring"},
 }
 PUBLIC_FACES = {
     "rqa": ["RQASettings", "rqa_window", "rqa_windows", "delay_embed", "recurrence_bits", "estimate_embedding"],
     "experiment": ["read_manifest", "scan_recording", "prepare_recording", "Thermistor", "generate_recording"],
     "model": ["ModelParams", "simulate", "simulate_sweep", "bifurcation_dataset"],
-    "analysis": ["analyse", "sensitivity_table", "write_tables"],
+    "sensitivity": ["analyse", "sensitivity_table", "write_tables", "SensitivitySettings", "quadratic_fits"],
+    "robustness": ["RobustnessSettings", "sensitivity_significance", "permutation_null", "verdict_of",
+                   "specification_curve", "model_null"],
+    "claims": ["REGISTRY", "ClaimSettings", "Outcome", "evaluate", "write_ledger", "scan", "damping_laws"],
+    "monitoring": ["feature_table", "recording_features", "assess", "MonitoringSettings"],
     "plots": ["save_figure", "bifurcation_figure", "quantifier_fit_figure", "recurrence_figure"],
 }
 
 
 def imported_modules(path: Path) -> set[str]:
     """Absolute names of every module ``path`` imports (relative imports resolved)."""
-    package = ".".join(("bearingrqa", *path.relative_to(SRC).parent.parts)).rstrip(".")
-    found = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
-        if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")[: len(package.split(".")) - node.level + 1]
-                module = ".".join([*base, node.module] if node.module else base)
-            else:
-                module = node.module
-            found.add(module)
-            found.update(f"{module}.{alias.name}" for alias in node.names)
-    return found
+    return imported_modules_at(path, SRC)
 
 
 def stage_of(module: str) -> str | None:
@@ -84,6 +81,130 @@ def violations(path: Path) -> list[str]:
 def test_no_lower_stage_imports_a_higher_one():
     problems = [v for path in library_modules() for v in violations(path)]
     assert problems == []
+
+
+def module_name(path: Path, root: Path) -> str:
+    parts = path.relative_to(root.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def face_exports(init: Path) -> dict[str, str]:
+    """A lazy face's name -> submodule map, read from its ``lazy_exports(..., {...})`` call (not by importing it)."""
+    for node in ast.walk(ast.parse(init.read_text())):
+        if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "lazy_exports":
+            table = ast.literal_eval(node.args[2])
+            return {name: module for module, names in table.items() for name in names}
+    return {}
+
+
+def import_graph(root: Path) -> dict[str, set[str]]:
+    """Module -> the library modules it imports (module level and inside functions); a name taken from a stage's
+    lazy face counts as an import of the submodule that defines it."""
+    paths = {module_name(p, root): p for p in sorted(root.rglob("*.py"))}
+    faces = {name: face_exports(p) for name, p in paths.items() if p.name == "__init__.py"}
+    graph = {}
+    for name, path in paths.items():
+        edges = set()
+        for imported in imported_modules_at(path, root):
+            if imported in paths:
+                edges.add(imported)
+                continue
+            package, _, attr = imported.rpartition(".")
+            if attr in faces.get(package, {}):
+                edges.add(f"{package}.{faces[package][attr]}")
+        edges.discard(name)
+        graph[name] = edges
+    return graph
+
+
+def imported_modules_at(path: Path, root: Path) -> set[str]:
+    """Absolute names of every module ``path`` (under the library folder ``root``) imports, module level and
+    inside functions; relative imports resolved."""
+    package = module_name(path, root) if path.name == "__init__.py" else module_name(path, root).rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join([*base, node.module] if node.module else base)
+            else:
+                module = node.module
+            found.add(module)
+            found.update(f"{module}.{alias.name}" for alias in node.names)
+    return found
+
+
+def circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one node (Tarjan), each sorted: every import circle."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def stage_key(module: str) -> str:
+    """A module's stage; each top-level module outside :data:`SHARED` (``tables``, ``report``) is a node of its own."""
+    stage = stage_of(module) or "shared"
+    if stage == "shared" and module != "bearingrqa" and module.rpartition(".")[2] not in SHARED:
+        return module
+    return stage
+
+
+def stage_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
+    stages = {}
+    for module, targets in graph.items():
+        own = stage_key(module)
+        stages.setdefault(own, set()).update(t for t in map(stage_key, targets) if t != own)
+    return stages
+
+
+def test_no_import_circle_between_modules_or_stage_packages():
+    graph = import_graph(SRC)
+    assert len(graph) > 60 and graph["bearingrqa.claims.ledger"], "the graph must see the library"
+    assert circles(graph) == []
+    assert circles(stage_graph(graph)) == []
+
+
+def test_the_circle_checker_sees_a_planted_circle(tmp_path):
+    fake = tmp_path / "bearingrqa"
+    (fake / "claims").mkdir(parents=True)
+    (fake / "__init__.py").write_text("")
+    (fake / "claims" / "__init__.py").write_text(
+        "from bearingrqa._faces import lazy_exports\n"
+        "__all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {'b': ('g',)})\n")
+    (fake / "claims" / "a.py").write_text("from bearingrqa.claims import g\n")          # through the face
+    (fake / "claims" / "b.py").write_text("def g():\n    from . import c\n")            # inside a function
+    (fake / "claims" / "c.py").write_text("from bearingrqa.claims.a import x\n")
+    (fake / "claims" / "d.py").write_text("from bearingrqa.claims.a import x\n")          # not on the circle
+    found = circles(import_graph(fake))
+    assert found == [["bearingrqa.claims.a", "bearingrqa.claims.b", "bearingrqa.claims.c"]]
+    (fake / "claims" / "b.py").write_text("def g():\n    pass\n")
+    assert circles(import_graph(fake)) == []
 
 
 def test_the_checker_sees_a_planted_upward_import(tmp_path, monkeypatch):

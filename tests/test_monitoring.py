@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 from sklearn.metrics import balanced_accuracy_score, mean_absolute_error
 
-from bearingrqa.analysis import (
+from bearingrqa.monitoring import (
     DUMMY,
     NOT_ASSESSED,
     POOLED,

@@ -16,7 +16,7 @@ from bearingrqa.experiment import (
     resampled_length,
     windows,
 )
-from bearingrqa.experiment.streaming import INTERP_HALF_TAPS, interpolation_kernel
+from bearingrqa.experiment.resampling import INTERP_HALF_TAPS, interpolation_kernel
 
 FS_OUT = 1562.5
 

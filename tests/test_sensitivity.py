@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from bearingrqa.analysis import (
+from bearingrqa.sensitivity import (
     TABLE_QUANTIFIERS,
     SensitivitySettings,
     analyse,

@@ -11,7 +11,29 @@ import pytest
 import xarray as xr
 from scipy import stats
 
-from bearingrqa.analysis import (
+from bearingrqa.robustness import (
+    MINIMA_SHARE,
+    RobustnessSettings,
+    chance_text,
+    experiment_chance,
+    hit_tables,
+    model_null,
+    model_shares,
+    noise_hit_rate,
+    p_values,
+    percentile_band,
+    permutation_null,
+    permute_along_ric,
+    sensitivity_chance,
+    sensitivity_significance,
+    step_location,
+    study_table_test,
+    study_test,
+    summarise_null,
+    three_way_verdict,
+    top_group_meets,
+)
+from bearingrqa.sensitivity import (
     SensitivitySettings,
     analyse,
     hit_mask,
@@ -19,30 +41,6 @@ from bearingrqa.analysis import (
     quadratic_fit,
     quadratic_fits,
     study_table_7_10,
-)
-from bearingrqa.analysis.model_verdicts import (
-    MINIMA_SHARE,
-    model_null,
-    model_shares,
-    permute_along_ric,
-    step_location,
-    summarise_null,
-)
-from bearingrqa.analysis.significance import (
-    RobustnessSettings,
-    chance_text,
-    experiment_chance,
-    hit_tables,
-    noise_hit_rate,
-    p_values,
-    percentile_band,
-    permutation_null,
-    sensitivity_chance,
-    sensitivity_significance,
-    study_table_test,
-    study_test,
-    three_way_verdict,
-    top_group_meets,
 )
 
 CN = (22.0, 39.0)
@@ -289,7 +287,7 @@ def test_three_way_verdict():
 def test_top_group_matches_top_quantifiers():
     import pandas as pd
 
-    from bearingrqa.analysis import top_quantifiers
+    from bearingrqa.sensitivity import top_quantifiers
 
     names = ["DET", "L", "ENTR", "TT", "RPDE", "V_max"]
     rng = np.random.default_rng(9)

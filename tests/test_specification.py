@@ -15,22 +15,19 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from bearingrqa.analysis import (
-    TABLE_QUANTIFIERS,
+from bearingrqa.config import ConfigError
+from bearingrqa.robustness import (
     RQASpec,
-    SensitivitySettings,
     SpecificationSettings,
     aggregate_windows,
-    analyse,
     curve_arrays,
     null_ranks_p,
     place,
     read_curve,
-    sensitivity_table,
     specification_curve,
     specification_rqa,
 )
-from bearingrqa.config import ConfigError
+from bearingrqa.sensitivity import TABLE_QUANTIFIERS, SensitivitySettings, analyse, sensitivity_table
 
 RIC = np.array([8.0, 16.0, 25.0, 32.0, 40.0, 48.0])
 FITS = [slice(1, 5), slice(0, 6)]  # middle 4, all 6

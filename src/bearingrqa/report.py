@@ -161,7 +161,7 @@ def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Pa
     import html
     import os
 
-    from bearingrqa.analysis import section_key
+    from bearingrqa.claims import section_key
 
     def thumb(prefix: str) -> str:
         hit = next((f for f in figures if prefix and f.name.startswith(prefix) and f.suffix == ".png"), None)

@@ -1,5 +1,5 @@
 # The claims ledger (SPEC §15, issue 22): every checkable statement of the study's chapters 7 and 8, one entry each,
-# with its criterion, chance level and verdict (bearingrqa.analysis.claims; docs/claims.md).
+# with its criterion, chance level and verdict (bearingrqa.claims; docs/claims.md).
 #   claims_model         the model's claims on the model's outputs alone (results/claims/scope_model.*, and the
 #                        model evidence it read); the model page shows them
 #   claims_experiment    the experiment's and the printed claims (results/claims/scope_experiment.*); the

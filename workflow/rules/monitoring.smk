@@ -9,7 +9,7 @@
 # Target: `snakemake -j2 monitoring`. Needs common.smk (ENV, DATA_SOURCE, RECORDINGS, BATCHES, VALIDATED,
 # WINDOWS_DIR, RQA_DIR). Fewer than two groups or target values: the tables are written and say why.
 
-from bearingrqa.analysis import IndicatorSettings, MonitoringSettings
+from bearingrqa.monitoring import IndicatorSettings, MonitoringSettings
 
 MonitoringSettings.from_config(config)  # a key naming an unknown class or set stops the run before any job
 for _signal in ("raw", "cond"):

@@ -9,7 +9,8 @@
 # Target: `snakemake -j2 robustness`. Needs ENV (common.smk). Fewer than 3 clearances or 2 bearings: the files
 # are written and say "not assessed" and why.
 
-from bearingrqa.analysis import DampingScanSettings, RobustnessSettings, claim_params
+from bearingrqa.claims import DampingScanSettings, claim_params
+from bearingrqa.robustness import RobustnessSettings
 from bearingrqa.config import ConfigError
 from bearingrqa.plots import FIGURE_STEMS as ROB_SCAN_STEMS
 

@@ -5,7 +5,7 @@
 # Needs common.smk (ENV, RECORDINGS). Fewer than 3 clearances: the files are still written and say why skipped.
 
 from bearingrqa.plots import STUDY_FIGURES
-from bearingrqa.analysis import COMPARISON_STEM, fit_names, table_stems
+from bearingrqa.sensitivity import COMPARISON_STEM, fit_names, table_stems
 
 SENS_N_RIC = int(RECORDINGS["ric_um"].nunique())
 SENS_FITS = fit_names(SENS_N_RIC, config["sensitivity"]["middle_fit_clearances"])  # e.g. middle4, all6

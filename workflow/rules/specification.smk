@@ -12,7 +12,7 @@
 
 import re
 
-from bearingrqa.analysis import SpecificationSettings
+from bearingrqa.robustness import SpecificationSettings
 
 try:
     SPEC_GRID = SpecificationSettings.from_config(config)

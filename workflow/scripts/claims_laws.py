@@ -4,8 +4,8 @@ figure (results/figures/claims_damping_laws.{png,pdf})."""
 
 import json
 
-from bearingrqa.analysis import damping_laws
 from bearingrqa.atomic import write_text
+from bearingrqa.claims import damping_laws
 from bearingrqa.cube import read_cube
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.plots import damping_laws_figure, save_figure

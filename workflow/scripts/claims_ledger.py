@@ -7,7 +7,7 @@ import json
 
 import pandas as pd
 
-from bearingrqa.analysis import (
+from bearingrqa.claims import (
     REGISTRY,
     ClaimData,
     ClaimSettings,

@@ -5,8 +5,8 @@ the evidence), the counts per verdict and evidence class, and the claims across 
 import json
 from pathlib import Path
 
-from bearingrqa.analysis import load_ledger
 from bearingrqa.atomic import write_text
+from bearingrqa.claims import load_ledger
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.report import claims_page_html
 

@@ -1,4 +1,4 @@
-"""Rules claims_model and claims_experiment: the claims of one branch (SPEC §15; bearingrqa.analysis.claims, scope
+"""Rules claims_model and claims_experiment: the claims of one branch (SPEC §15; bearingrqa.claims, scope
 ``model`` or ``experiment``) evaluated on that branch's outputs alone, so a change of the other branch reruns neither
 them nor the report pages that show them: results/claims/scope_{model,experiment}.{csv,md,json} (the model's also
 writes the evidence it read, results/claims/model_evidence.nc)."""
@@ -7,15 +7,7 @@ import json
 
 import pandas as pd
 
-from bearingrqa.analysis import (
-    REGISTRY,
-    ClaimData,
-    ClaimSettings,
-    evaluate,
-    ledger_records,
-    model_evidence,
-    write_ledger,
-)
+from bearingrqa.claims import REGISTRY, ClaimData, ClaimSettings, evaluate, ledger_records, model_evidence, write_ledger
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
 from bearingrqa.logs import setup_rule_logging
 

@@ -1,7 +1,7 @@
 """Rule damping_scan: the scan's parts gathered (results/robustness/damping_scan.nc), the table behind the phase
 diagrams and one phase-diagram figure per model verdict statistic (issue 13)."""
 
-from bearingrqa.analysis import gather, region_text, scan_table
+from bearingrqa.claims import gather, region_text, scan_table
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.plots import FIGURE_STEMS, damping_phase_figure, save_figure

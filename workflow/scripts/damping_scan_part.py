@@ -4,9 +4,10 @@ model-class claim of the claims ledger (issue 22)."""
 
 import numba
 
-from bearingrqa.analysis import ClaimSettings, DampingScanSettings, RobustnessSettings, scan
+from bearingrqa.claims import ClaimSettings, DampingScanSettings, scan
 from bearingrqa.cube import provenance_attrs, write_cube
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.robustness import RobustnessSettings
 
 log = setup_rule_logging(snakemake.log[0], "damping_scan_part")
 numba.set_num_threads(snakemake.threads)

@@ -2,10 +2,10 @@
 conditioned series the RQA reads), its amplitude spectrum raw and conditioned (Fig 4.4), and its recurrence plot with
 the recording's τ, m and the RQA's threshold (Fig 4.5)."""
 
-from bearingrqa.analysis import raw_windows
 from bearingrqa.cube import read_window
 from bearingrqa.experiment import Preprocessing, read_summaries, recording_file
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.monitoring import raw_windows
 from bearingrqa.plots import recurrence_figure, recurrence_of_window, save_figure, spectrum_figure, window_series_figure
 from bearingrqa.rqa import RQASettings
 

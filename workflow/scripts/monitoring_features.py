@@ -2,10 +2,10 @@
 each window, and the classical indicators of the raw acceleration (m/s², the recording streamed again without
 z-score and low-pass) and of the conditioned window — into results/monitoring/features/{batch}.nc."""
 
-from bearingrqa.analysis import IndicatorSettings, features_dataset, recording_features
 from bearingrqa.cube import provenance_attrs, write_cube
 from bearingrqa.experiment import Preprocessing, read_summaries, recording_file, recording_source
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.monitoring import IndicatorSettings, features_dataset, recording_features
 
 log = setup_rule_logging(snakemake.log[0], "monitoring_features")
 summaries = read_summaries([snakemake.input.validated])

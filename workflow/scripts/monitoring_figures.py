@@ -5,8 +5,8 @@ import json
 
 import pandas as pd
 
-from bearingrqa.analysis import POOLED, MonitoringSettings
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.monitoring import POOLED, MonitoringSettings
 from bearingrqa.plots import (
     amplitude_figure,
     confusion_figure,

@@ -6,10 +6,10 @@ import json
 import pandas as pd
 from threadpoolctl import threadpool_limits
 
-from bearingrqa.analysis import MonitoringSettings, assess
 from bearingrqa.atomic import write_json, write_text
 from bearingrqa.cube import provenance_attrs
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.monitoring import MonitoringSettings, assess
 
 log = setup_rule_logging(snakemake.log[0], "monitoring_models")
 settings = MonitoringSettings.from_config(snakemake.config)

@@ -1,10 +1,10 @@
 """Rule monitoring_table: gather the batches' per-window features into one row per recording (window mean and std of
 every feature beside the manifest's columns): results/monitoring/features.csv and .nc."""
 
-from bearingrqa.analysis import feature_table, table_dataset
 from bearingrqa.atomic import write_text
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.monitoring import feature_table, table_dataset
 
 log = setup_rule_logging(snakemake.log[0], "monitoring_table")
 table = feature_table(read_cube(path) for path in snakemake.input)

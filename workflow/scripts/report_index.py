@@ -7,8 +7,8 @@ import json
 import os
 from pathlib import Path
 
-from bearingrqa.analysis import load_ledger
 from bearingrqa.atomic import write_text
+from bearingrqa.claims import load_ledger
 from bearingrqa.logs import setup_rule_logging
 from bearingrqa.report import PAGE_STYLE, VERDICT_COLOURS, counts_html, data_source_words, laws_html
 

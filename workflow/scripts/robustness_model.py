@@ -5,10 +5,10 @@ import json
 
 import pandas as pd
 
-from bearingrqa.analysis import RobustnessSettings, chance_text, model_arrays, model_chance
 from bearingrqa.atomic import write_text
 from bearingrqa.cube import config_hash, read_cube
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.robustness import RobustnessSettings, chance_text, model_arrays, model_chance
 from bearingrqa.tables import write_table
 
 log = setup_rule_logging(snakemake.log[0], "model_significance")

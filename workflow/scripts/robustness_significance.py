@@ -8,20 +8,19 @@ from pathlib import Path
 
 import numpy as np
 
-from bearingrqa.analysis import (
+from bearingrqa.atomic import write_text
+from bearingrqa.cube import provenance_attrs, read_cube, write_cube
+from bearingrqa.logs import setup_rule_logging
+from bearingrqa.robustness import (
     RobustnessSettings,
-    SensitivitySettings,
     experiment_chance,
     largest_effects,
     sensitivity_chance,
     sensitivity_significance,
-    study_table_7_10,
     study_test,
     write_significance_tables,
 )
-from bearingrqa.atomic import write_text
-from bearingrqa.cube import provenance_attrs, read_cube, write_cube
-from bearingrqa.logs import setup_rule_logging
+from bearingrqa.sensitivity import SensitivitySettings, study_table_7_10
 
 log = setup_rule_logging(snakemake.log[0], "significance")
 settings = SensitivitySettings.from_sections(snakemake.params.sensitivity, snakemake.params.clearance_classes)

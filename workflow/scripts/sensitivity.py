@@ -2,9 +2,9 @@
 
 from pathlib import Path
 
-from bearingrqa.analysis import SensitivitySettings, analyse, sensitivity_table, write_tables
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.sensitivity import SensitivitySettings, analyse, sensitivity_table, write_tables
 
 log = setup_rule_logging(snakemake.log[0], "sensitivity")
 settings = SensitivitySettings.from_sections(snakemake.params.sensitivity, snakemake.params.clearance_classes)

@@ -5,17 +5,11 @@ max-over-specifications null (issue 24)."""
 import json
 import time
 
-from bearingrqa.analysis import (
-    TABLE_QUANTIFIERS,
-    SensitivitySettings,
-    SpecificationSettings,
-    place,
-    specification_curve,
-    summary_line,
-)
 from bearingrqa.atomic import write_text
 from bearingrqa.cube import provenance_attrs, read_cube, write_cube
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.robustness import SpecificationSettings, place, specification_curve, summary_line
+from bearingrqa.sensitivity import TABLE_QUANTIFIERS, SensitivitySettings
 
 log = setup_rule_logging(snakemake.log[0], "specification_curve")
 p = snakemake.params

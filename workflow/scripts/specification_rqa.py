@@ -3,9 +3,9 @@ the specification curve (issue 24): its threshold (rate or ε × σ), norm and e
 
 import time
 
-from bearingrqa.analysis import specification_rqa
 from bearingrqa.cube import provenance_attrs, write_cube
 from bearingrqa.logs import setup_rule_logging
+from bearingrqa.robustness import specification_rqa
 from bearingrqa.rqa import RQASettings, settings_attrs
 
 log = setup_rule_logging(snakemake.log[0], "specification_rqa")

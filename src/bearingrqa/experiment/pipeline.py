@@ -12,9 +12,10 @@ import numpy as np
 import xarray as xr
 
 from bearingrqa.cube import RowWriter, iter_row_blocks
-from bearingrqa.experiment.readers import Source, recording_chunks
-from bearingrqa.experiment.recordings import CHUNK_ROWS, RecordingError
+from bearingrqa.experiment.readers import recording_chunks
+from bearingrqa.experiment.schema import CHUNK_ROWS, RecordingError
 from bearingrqa.experiment.signal import Preprocessing
+from bearingrqa.experiment.sources import Source
 from bearingrqa.experiment.streaming import StreamConditioner, condition_windows
 from bearingrqa.rqa import (
     OUTPUTS,
@@ -53,7 +54,7 @@ def prepare_recording(
     estimate_max_samples: int, out_path: str | Path, attrs: dict[str, Any], chunk_rows: int = CHUNK_ROWS,
     block_windows: int = RQA_BLOCK_WINDOWS,
 ) -> tuple[int, EmbeddingResult]:
-    """Stream one recording (a CSV path, or a :class:`~bearingrqa.experiment.readers.Source` of any format) into
+    """Stream one recording (a CSV path, or a :class:`~bearingrqa.experiment.sources.Source` of any format) into
     its windows file: read ``acc_vertical`` chunk by chunk, resample,
     low-pass, cut, write each window as it completes, z-score them in place once μ and σ are known, and
     estimate (τ, m) from the first ``estimate_max_samples``. Memory does not grow with the recording: one

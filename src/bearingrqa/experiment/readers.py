@@ -1,8 +1,10 @@
 """Recordings in their native formats [SPEC §16]: one function, :func:`recording_chunks`, streams any recording
-as chunks of the CSV schema's columns (SI units), whatever the file's format.
+as chunks of the CSV schema's columns (SI units), whatever the file's format; the rate, the stretch and the scale
+applied, the CSV dialect sniffed, and the scan and the whole read built on it.
 
 The reader is chosen by the manifest's ``format`` column or the file's extension
-(:data:`bearingrqa.experiment.recordings.FORMATS`) and configured by its optional columns (:class:`Source`):
+(:data:`bearingrqa.experiment.schema.FORMATS`) and configured by its optional columns
+(:class:`~bearingrqa.experiment.sources.Source`); the files are opened by :mod:`bearingrqa.experiment.openers`:
 
 - ``csv``: delimited text of any delimiter (``,`` ``;`` tab ``|``) and decimal mark (``.`` or ``,``), sniffed
   from the first lines. The schema's own CSV (comma, '.', the schema's columns) takes the chunked fast path of
@@ -31,29 +33,24 @@ from __future__ import annotations
 import math
 import re
 import warnings
-from collections.abc import Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from bearingrqa.experiment.recordings import (
+from bearingrqa.experiment.openers import open_signal
+from bearingrqa.experiment.recordings import Chunk, RecordingInfo, iter_recording, recording_columns, scan_recording
+from bearingrqa.experiment.schema import (
     CHUNK_ROWS,
     RATE_TOLERANCE,
     REQUIRED_COLUMNS,
     SCHEMA_CSV,
-    Chunk,
     CsvDialect,
-    Recording,
     RecordingError,
-    RecordingInfo,
-    iter_recording,
-    recording_columns,
-    recording_format,
-    scan_recording,
 )
+from bearingrqa.experiment.sources import Signal, Source, recording_source
 
 ACCELERATIONS = ("acc_vertical", "acc_horizontal")  # the columns ``scale`` converts to m/s²
 SNIFF_BYTES = 1 << 16  # the start of a text file read to find its delimiter and decimal mark
@@ -64,411 +61,21 @@ class RecordingWarning(UserWarning):
     """A recording is read with an assumption the user should know (e.g. the full scale of integer PCM)."""
 
 
-@dataclass(frozen=True)
-class Source:
-    """Where a recording's samples are and how to read them: the manifest's reader columns (SPEC §16).
-
-    ``fs_hz`` (Hz), ``scale`` (factor to m/s²), ``start_s``/``duration_s`` (s) are None where not given."""
+@dataclass
+class Recording:
+    """One validated recording: arrays in SI units (s, m/s², V); absent optional columns are None."""
 
     path: Path
-    format: str = "csv"
-    key: str | None = None
-    fs_hz: float | None = None
-    fs_key: str | None = None
-    scale: float | None = None
-    start_s: float | None = None
-    duration_s: float | None = None
-
-    @classmethod
-    def from_record(cls, path: str | Path, record: Mapping[str, Any] | None = None) -> Source:
-        """The source of ``path`` from a manifest row or recording summary (its reader columns; the rest is
-        ignored); the format from ``record['format']`` or else the extension."""
-        record = record or {}
-        value = {name: _given(record.get(name)) for name in ("format", "key", "fs_hz", "fs_key", "scale",
-                                                            "start_s", "duration_s")}
-        number = {name: None if value[name] is None else float(value[name])
-                  for name in ("fs_hz", "scale", "start_s", "duration_s")}
-        text = {name: None if value[name] is None else str(value[name]) for name in ("key", "fs_key")}
-        return cls(Path(path), recording_format(path, value["format"]), **text, **number)
+    fs_hz: float
+    time_s: np.ndarray
+    acc_vertical: np.ndarray
+    acc_horizontal: np.ndarray | None = None
+    v_ir: np.ndarray | None = None
+    v_or: np.ndarray | None = None
 
     @property
-    def cropped(self) -> bool:
-        return bool(self.start_s) or self.duration_s is not None
-
-
-def _given(value: Any) -> Any:
-    """None for a cell left empty (None, NaN, blank text)."""
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return None
-    if isinstance(value, str) and not value.strip():
-        return None
-    return value
-
-
-def recording_source(path: str | Path | Source, record: Mapping[str, Any] | None = None) -> Source:
-    """A :class:`Source` from a path (format from the extension) and optionally its manifest row or summary."""
-    return path if isinstance(path, Source) else Source.from_record(path, record)
-
-
-# ---- keys: variables, struct fields, struct-array elements, columns ---------------------------------------------
-_STEP = re.compile(r"^(?P<name>[^()]*)(?:\((?P<index>[^()]*)\))?$")
-
-
-@dataclass(frozen=True)
-class Step:
-    """One step of a key: a name, then optionally an element (0-based, of a struct array or cell) or a
-    column (0-based, of a matrix), written 1-based in the key as in MATLAB: ``Y(7)``, ``Data(:,2)``."""
-
-    name: str
-    element: int | None = None
-    column: int | None = None
-
-
-def key_steps(key: str, separators: str = "./", path: str | Path = "") -> list[Step]:
-    """Parse ``key`` (``bearing.gs``, ``Y(7).Data``, ``Data(:,2)``, ``group/dataset``) into steps; a malformed
-    one raises :class:`RecordingError` naming the file ``path`` and the key."""
-    steps = []
-    for part in re.split(f"[{re.escape(separators)}]", key.strip().strip("/")):
-        match = _STEP.match(part.strip())
-        if not match:
-            raise RecordingError(path, f"malformed key part {part!r}", key=key)
-        index = (match["index"] or "").replace(" ", "")
-        if not index:
-            steps.append(Step(match["name"]))
-        elif index.isdigit() and int(index) >= 1:
-            steps.append(Step(match["name"], element=int(index) - 1))
-        elif index.startswith(":,") and index[2:].isdigit() and int(index[2:]) >= 1:
-            steps.append(Step(match["name"], column=int(index[2:]) - 1))
-        else:
-            raise RecordingError(path, f"index ({index}) in {part!r}: use (n) for an element or (:,n) for a column, "
-                                 "counted from 1", key=key)
-    return steps
-
-
-def _names(names: Sequence[str], most: int = 30) -> str:
-    shown = ", ".join(repr(n) for n in list(names)[:most])
-    return shown + (f" and {len(names) - most} more" if len(names) > most else "") if names else "none"
-
-
-# ---- signals: one array of a file, read by range -----------------------------------------------------------------
-@dataclass
-class Signal:
-    """One signal of an opened file: ``n_samples`` values read by range (``read``, float64, the file's units),
-    the key it was found under, and what the file stores beside it (its rate, the full scale of integer PCM)."""
-
-    key: str
-    n_samples: int
-    read: Any  # (start, stop) -> np.ndarray
-    scalar: Any = None  # fs_key -> float (a value the file stores), or None where the format stores none
-    stored_fs_hz: float | None = None
-    stored_from: str = ""
-    full_scale: float | None = None  # integer PCM: the value that maps to 1
-    offset: float = 0.0  # unsigned PCM: the value that maps to 0
-
-
-def _vector(array: np.ndarray, step_column: int | None, source: Source, key: str) -> np.ndarray:
-    """A numeric array as one signal: a vector (singleton axes dropped), or column ``step_column`` of a matrix."""
-    array = np.asarray(array)
-    if array.dtype.kind not in "biuf":
-        raise RecordingError(source.path, f"holds {array.dtype} values, not numbers", key=key)
-    if step_column is not None:
-        if array.ndim != 2 or step_column >= array.shape[1]:
-            raise RecordingError(source.path, f"column {step_column + 1} asked of an array of shape {array.shape}",
-                                 key=key)
-        return array[:, step_column]
-    squeezed = array.squeeze()
-    if squeezed.ndim != 1:
-        raise RecordingError(source.path, f"holds an array of shape {array.shape}, not one signal; pick a column "
-                             f"with (:,n), e.g. key '{key}(:,1)'", key=key)
-    return squeezed
-
-
-def _array_signal(values: np.ndarray, key: str, scalar: Any = None) -> Signal:
-    values = np.asarray(values)
-    return Signal(key, len(values), lambda lo, hi: np.asarray(values[lo:hi], dtype=float), scalar)
-
-
-def _only_signal(candidates: dict[str, tuple[int, ...]], source: Source, what: str) -> str:
-    """The one candidate (name: shape) holding more than one value: the signal of a file that needs no key."""
-    signals = [name for name, shape in candidates.items() if math.prod(shape) > 1]
-    if len(signals) == 1:
-        return signals[0]
-    listed = ", ".join(f"{name!r} {shape}" for name, shape in candidates.items()) or "none"
-    raise RecordingError(source.path, f"give a key: the file holds {len(signals)} {what}s of more than one value; "
-                         f"{what}s: {listed}", "key")
-
-
-def _scalar_value(value: Any, source: Source, key: str) -> float:
-    array = np.asarray(value)
-    if array.dtype.kind not in "biuf" or array.size != 1:
-        raise RecordingError(source.path, f"is not a single number (shape {array.shape}, {array.dtype})", key=key)
-    return float(array.reshape(()))
-
-
-# MATLAB v4-v7.2: scipy.io.loadmat (whole variables) ---------------------------------------------------------------
-def _matlab_node(root: Any, steps: list[Step], source: Source, key: str, top_names: Sequence[str]) -> Any:
-    """Follow ``steps`` through loadmat's simplified tree (structs: dicts, struct arrays and cells: lists)."""
-    node: Any = root
-    walked: list[str] = []
-    for step in steps:
-        if not isinstance(node, Mapping):
-            raise RecordingError(source.path, f"'{'.'.join(walked)}' is not a struct ({type(node).__name__}), so it "
-                                 f"has no field {step.name!r}", key=key)
-        if step.name not in node:
-            if not walked:
-                raise RecordingError(source.path, f"no variable {step.name!r}; variables: {_names(top_names)}",
-                                     key=key)
-            raise RecordingError(source.path, f"struct '{'.'.join(walked)}' has no field {step.name!r}; fields: "
-                                 f"{_names(list(node))}", key=key)
-        node = node[step.name]
-        walked.append(step.name)
-        if step.element is not None:
-            items = node if isinstance(node, list) else list(np.atleast_1d(node)) if isinstance(node, np.ndarray) \
-                and node.dtype == object else None
-            if items is None or step.element >= len(items):
-                size = len(items) if items is not None else 1
-                raise RecordingError(source.path, f"'{'.'.join(walked)}' has {size} element(s), element "
-                                     f"{step.element + 1} asked", key=key)
-            node = items[step.element]
-            walked[-1] += f"({step.element + 1})"
-    if isinstance(node, Mapping):
-        raise RecordingError(source.path, f"'{'.'.join(walked)}' is a struct; name one of its fields: "
-                             f"{_names(list(node))}", key=key)
-    return node
-
-
-def _open_mat5(source: Source) -> Signal:
-    from scipy.io import loadmat, whosmat
-
-    variables = whosmat(source.path)
-    listed = {name: shape for name, shape, _ in variables}
-    numeric = {name: shape for name, shape, cls in variables
-               if cls not in ("struct", "cell", "char", "object", "function_handle", "sparse")}
-    key = source.key or _only_signal(numeric, source, "numeric variable")
-    steps = key_steps(key, ".", source.path)
-
-    def load(steps_: list[Step], key_: str) -> Any:
-        if steps_[0].name not in listed:
-            raise RecordingError(source.path, f"no variable {steps_[0].name!r}; variables: {_names(list(listed))}",
-                                 key=key_)
-        tree = loadmat(source.path, variable_names=[steps_[0].name], simplify_cells=True)
-        return _matlab_node(tree, steps_, source, key_, list(listed))
-
-    values = _vector(load(steps, key), steps[-1].column, source, key)
-    return _array_signal(values, key, lambda name: _scalar_value(load(key_steps(name, ".", source.path), name),
-                                                                  source, name))
-
-
-# HDF5 and MATLAB v7.3 (h5py, read by range) ---------------------------------------------------------------------
-def _h5_node(h5file: Any, steps: list[Step], source: Source, key: str) -> Any:
-    """Follow ``steps`` through groups and datasets; MATLAB v7.3 struct arrays and cells are datasets of object
-    references (dereferenced at the element asked)."""
-    import h5py
-
-    node: Any = h5file
-    walked: list[str] = []
-    element: int | None = None
-    for step in steps:
-        if not isinstance(node, h5py.Group):
-            raise RecordingError(source.path, f"'{'/'.join(walked)}' is a dataset, so it has no member "
-                                 f"{step.name!r}", key=key)
-        if step.name not in node:
-            where = f"group '/{'/'.join(walked)}' has" if walked else "the file has"
-            members = [k for k in node if not k.startswith("#")]
-            raise RecordingError(source.path, f"{where} no member {step.name!r}; members: {_names(members)}", key=key)
-        node = node[step.name]
-        walked.append(step.name)
-        element = step.element if step.element is not None else element
-        if isinstance(node, h5py.Dataset) and node.dtype == h5py.ref_dtype:
-            refs = node[()].ravel()
-            index = 0 if element is None and len(refs) == 1 else element
-            if index is None or index >= len(refs):
-                raise RecordingError(source.path, f"'{'/'.join(walked)}' holds {len(refs)} elements: give one, e.g. "
-                                     f"{step.name}({1})", key=key)
-            node, element = h5file[refs[index]], None
-    return node
-
-
-def _h5_members(h5file: Any) -> dict[str, tuple[int, ...]]:
-    import h5py
-
-    found: dict[str, tuple[int, ...]] = {}
-    h5file.visititems(lambda name, obj: found.__setitem__(name, obj.shape) if isinstance(obj, h5py.Dataset)
-                      and obj.dtype.kind in "biuf" and not name.startswith("#") else None)
-    return found
-
-
-def _h5_scalar(h5file: Any, dataset: Any, name: str, source: Source, matlab: bool) -> float:
-    """``fs_key`` in an HDF5 file: a scalar dataset (path), else an attribute of the signal's dataset or of a group
-    above it."""
-    import h5py
-
-    node = dataset
-    while True:
-        if name in node.attrs:
-            return _scalar_value(node.attrs[name], source, name)
-        if node.name == "/":
-            break
-        node = node.parent
-    try:
-        target = _h5_node(h5file, key_steps(name, "./" if matlab else "/", source.path), source, name)
-    except RecordingError as err:
-        raise RecordingError(source.path, f"no attribute {name!r} on the signal's dataset or a group above it, and "
-                             f"{str(err).split(': ', 1)[1]}", key=name) from None
-    if not isinstance(target, h5py.Dataset):
-        raise RecordingError(source.path, "is a group, not a number", key=name)
-    return _scalar_value(target[()], source, name)
-
-
-def _open_h5(source: Source, h5file: Any, matlab: bool) -> Signal:
-    import h5py
-
-    key = source.key or _only_signal(_h5_members(h5file), source, "dataset")
-    steps = key_steps(key, "./" if matlab else "/", source.path)
-    node = _h5_node(h5file, steps, source, key)
-    if not isinstance(node, h5py.Dataset):
-        raise RecordingError(source.path, f"is a group; members: {_names([k for k in node if not k.startswith('#')])}",
-                             key=key)
-    if node.dtype.kind not in "biuf":
-        raise RecordingError(source.path, f"holds {node.dtype} values, not numbers", key=key)
-    shape = node.shape[::-1] if matlab else node.shape  # MATLAB writes column-major: an N×k matrix is (k, N) here
-    column = steps[-1].column
-    if column is not None:
-        if len(shape) != 2 or column >= shape[1]:
-            raise RecordingError(source.path, f"column {column + 1} asked of an array of shape {shape}", key=key)
-        axis, fixed = (1, column) if matlab else (0, column)
-    else:
-        long_axes = [a for a, size in enumerate(node.shape) if size > 1]
-        if len(long_axes) > 1:
-            raise RecordingError(source.path, f"holds an array of shape {shape}, not one signal; pick a column with "
-                                 f"(:,n), e.g. key '{key}(:,1)'", key=key)
-        axis, fixed = (long_axes[0] if long_axes else 0), 0
-
-    def read(lo: int, hi: int) -> np.ndarray:
-        index: list[Any] = [fixed] * node.ndim
-        index[axis] = slice(lo, hi)
-        return np.asarray(node[tuple(index)], dtype=float).reshape(-1)
-
-    return Signal(key, node.shape[axis] if node.ndim else 1, read,
-                  lambda name: _h5_scalar(h5file, node, name, source, matlab))
-
-
-# NumPy, WAV, TDMS -------------------------------------------------------------------------------------------------
-def _open_npy(source: Source) -> Signal:
-    array = np.load(source.path, mmap_mode="r")
-    steps = key_steps(source.key, path=source.path) if source.key else [Step("")]
-    return _array_signal(_vector(array, steps[-1].column, source, source.key or source.path.name),
-                         source.key or source.path.name)
-
-
-def _open_npz(source: Source) -> Signal:
-    with np.load(source.path) as archive:
-        arrays = {name: archive[name] for name in archive.files}
-    key = source.key or _only_signal({n: a.shape for n, a in arrays.items()}, source, "array")
-    steps = key_steps(key, path=source.path)
-    if steps[0].name not in arrays:
-        raise RecordingError(source.path, f"no array {steps[0].name!r}; arrays: {_names(list(arrays))}", key=key)
-
-    def scalar(name: str) -> float:
-        if name not in arrays:
-            raise RecordingError(source.path, f"no array {name!r}; arrays: {_names(list(arrays))}", key=name)
-        return _scalar_value(arrays[name], source, name)
-
-    return _array_signal(_vector(arrays[steps[0].name], steps[-1].column, source, key), key, scalar)
-
-
-def _open_wav(source: Source) -> Signal:
-    from scipy.io import wavfile
-
-    try:  # the header through scipy; the samples are then read by range from the file itself
-        rate, mapped = wavfile.read(source.path, mmap=True)
-        dtype, shape, offset = mapped.dtype, mapped.shape, mapped.offset
-        whole = None
-        del mapped
-    except ValueError:  # 24-bit and other layouts scipy cannot map: read whole
-        rate, whole = wavfile.read(source.path)
-        dtype, shape, offset = whole.dtype, whole.shape, 0
-    channels = 1 if len(shape) == 1 else shape[1]
-    if source.key is None and channels > 1:
-        raise RecordingError(source.path, f"give a key: the file holds {channels} channels, key 1 to {channels}",
-                             "key")
-    key = source.key or "1"
-    if not key.strip().isdigit() or not 1 <= int(key) <= channels:
-        raise RecordingError(source.path, f"no channel {key!r}: the file holds {channels} channel(s), key 1 to "
-                             f"{channels}", key=key)
-    channel = int(key) - 1
-
-    def read(lo: int, hi: int) -> np.ndarray:
-        if whole is not None:
-            block = whole[lo:hi]
-        else:
-            block = np.fromfile(source.path, dtype=dtype, count=(hi - lo) * channels,
-                                offset=offset + lo * channels * dtype.itemsize)
-        return (block.reshape(-1, channels)[:, channel] if channels > 1 else block).astype(float)
-
-    signal = Signal(key, shape[0], read, stored_fs_hz=float(rate), stored_from="the WAV header")
-    if dtype.kind in "iu":  # integer PCM: ±2^(bits−1) is full scale; unsigned (8-bit) is offset by 2^(bits−1)
-        signal.full_scale = 2.0 ** (8 * dtype.itemsize - 1)
-        signal.offset = signal.full_scale if dtype.kind == "u" else 0.0
-    return signal
-
-
-def _open_tdms(source: Source, tdms: Any) -> Signal:
-    channels = {f"{group.name}/{channel.name}": channel for group in tdms.groups() for channel in group.channels()}
-    if source.key is None:
-        key = _only_signal({name: (len(c),) for name, c in channels.items()}, source, "channel")
-    else:
-        key = source.key.strip("/")
-        if key not in channels:
-            named = [k for k in channels if k.split("/", 1)[1] == key]
-            if len(named) != 1:
-                why = "is in several groups" if named else "not in the file"
-                raise RecordingError(source.path, f"channel {key!r} {why}; channels: {_names(list(channels))}",
-                                     key=source.key)
-            key = named[0]
-    channel = channels[key]
-    increment = channel.properties.get("wf_increment")
-
-    def scalar(name: str) -> float:
-        for owner in (channel, tdms[key.split("/", 1)[0]], tdms):
-            if name in owner.properties:
-                return _scalar_value(owner.properties[name], source, name)
-        raise RecordingError(source.path, f"no property {name!r} on channel {key!r}, its group or the file; channel "
-                             f"properties: {_names(list(channel.properties))}", key=name)
-
-    return Signal(key, len(channel), lambda lo, hi: np.asarray(channel.read_data(lo, hi - lo), dtype=float), scalar,
-                  stored_fs_hz=float(f"{1.0 / float(increment):.12g}") if increment else None,
-                  stored_from=f"wf_increment {increment} s of channel {key!r}" if increment else "")
-
-
-@contextmanager
-def open_signal(source: Source) -> Iterator[Signal]:
-    """The signal a (non-CSV) source names, opened for reading by range; closed on leaving."""
-    if not source.path.is_file():
-        raise RecordingError(source.path, "file does not exist")
-    try:
-        if source.format in ("mat", "hdf5"):
-            import h5py
-
-            if h5py.is_hdf5(source.path):
-                with h5py.File(source.path, "r") as h5file:
-                    yield _open_h5(source, h5file, matlab=source.format == "mat")
-                return
-            if source.format == "hdf5":
-                raise RecordingError(source.path, "is not an HDF5 file")
-            yield _open_mat5(source)
-        elif source.format == "tdms":
-            from nptdms import TdmsFile
-
-            with TdmsFile.open(source.path) as tdms:
-                yield _open_tdms(source, tdms)
-        else:
-            yield {"npy": _open_npy, "npz": _open_npz, "wav": _open_wav}[source.format](source)
-    except RecordingError:
-        raise
-    except (OSError, EOFError, KeyError, TypeError, ValueError, NotImplementedError) as err:  # not of its format
-        raise RecordingError(source.path, f"cannot be read as {source.format} ({type(err).__name__}: {err})") \
-            from None
+    def has_temperatures(self) -> bool:
+        return self.v_ir is not None and self.v_or is not None
 
 
 # ---- the rate and the stretch --------------------------------------------------------------------------------------

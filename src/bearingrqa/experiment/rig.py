@@ -21,7 +21,7 @@ from scipy import signal as sps
 
 from bearingrqa.atomic import write_text
 from bearingrqa.experiment.design import PlannedRecording
-from bearingrqa.experiment.recordings import TRUTH_PREFIX
+from bearingrqa.experiment.schema import TRUTH_PREFIX
 from bearingrqa.experiment.thermal import Thermistor, clearance_reduction_um, study_delta_t_at
 from bearingrqa.model import ModelParams, simulate
 

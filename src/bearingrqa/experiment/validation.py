@@ -11,17 +11,13 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from bearingrqa.experiment.readers import Source, recording_source, scan_source
-from bearingrqa.experiment.recordings import CHUNK_ROWS, Chunk, RecordingError
-from bearingrqa.experiment.signal import Preprocessing, check_rate, n_windows, resampled_length
+from bearingrqa.experiment.readers import scan_source
+from bearingrqa.experiment.recordings import Chunk
+from bearingrqa.experiment.resampling import check_rate, resampled_length
+from bearingrqa.experiment.schema import CHUNK_ROWS, SUMMARY_FIELDS, RecordingError
+from bearingrqa.experiment.signal import Preprocessing, n_windows
+from bearingrqa.experiment.sources import Source, recording_source
 from bearingrqa.experiment.thermal import RingTemperatureMeans, Thermistor, operating_clearance
-
-# what recording_summary adds to a recording's manifest fields (the rest of a summary are the manifest's). The
-# recorded duration is not called ``duration_s``: that is the manifest's reader column (analyse only this long),
-# which a summary must keep, since the later jobs read the recording again through it.
-SUMMARY_FIELDS = ("fs_hz", "n_samples", "recorded_duration_s", "measured_fs_hz", "has_horizontal",
-                  "has_temperatures", "n_windows", "delta_t_c", "delta_ric_um", "operating_ric_um", "thermal_basis",
-                  "t_inner_c", "t_outer_c")
 
 
 def recording_summary(

@@ -1,6 +1,6 @@
 """Figures of the clearance-monitoring stage (SPEC §14): out-of-fold predictions against the truth, confusion
 matrices, the permutation-importance ranking and the amplitude the RQA cannot see (raw against conditioned RMS).
-Each takes the stage's tables (:func:`bearingrqa.analysis.assess`, :func:`bearingrqa.analysis.feature_table`); a
+Each takes the stage's tables (:func:`bearingrqa.monitoring.assess`, :func:`bearingrqa.monitoring.feature_table`); a
 task that was not assessed gives a figure that says why."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.patches import Patch
 
-from bearingrqa.analysis import DUMMY, POOLED
+from bearingrqa.monitoring import DUMMY, POOLED
 from bearingrqa.plots.style import figure_title, new_figure, speed_colours
 
 GROUP_COLOURS = {"rqa": "tab:purple", "raw": "tab:orange", "cond": "tab:blue", "speed": "0.5"}

@@ -8,8 +8,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from bearingrqa.analysis import MODEL_STATISTICS, SCAN_AXES, SCAN_AXIS_LABELS
+from bearingrqa.claims import SCAN_AXES, SCAN_AXIS_LABELS
 from bearingrqa.plots.style import figure_title, new_figure
+from bearingrqa.robustness import MODEL_STATISTICS
 
 STATISTIC_TITLES = {"model_quiet_band": "quiet band up to 30 µm", "model_step_30um": "step of the spread near 30 µm",
                     "model_minima_30um": "quantifier minima near 30 µm"}

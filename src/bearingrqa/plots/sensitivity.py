@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from bearingrqa.analysis import BASES
 from bearingrqa.plots.style import MEASUREMENT_SHADE, QUANTIFIER_LABELS, figure_title, new_figure, quantifier_label
+from bearingrqa.sensitivity import BASES
 
 STUDY_SPEED_HZ = 10.0
 FIT_COLOURS = ("tab:red", "tab:blue")  # fit (b) = headline, fit (a)

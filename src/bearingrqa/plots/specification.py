@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from bearingrqa.analysis import SPEC_CHOICES
 from bearingrqa.plots.style import figure_title, new_figure
+from bearingrqa.robustness import SPEC_CHOICES
 
 CHOICE_LABELS = {"threshold": "threshold", "rate": "rate RR", "embedding": "embedding", "norm": "norm",
                  "fit": "fit", "basis": "clearance", "aggregation": "windows"}
@@ -37,7 +37,7 @@ def choice_rows(table: pd.DataFrame) -> list[tuple[str, Any]]:
 
 
 def specification_curve_figure(table: pd.DataFrame, summary: dict[str, Any], title: str | None = None):
-    """The curve of :func:`bearingrqa.analysis.specification_curve`'s table (one row per specification) and
+    """The curve of :func:`bearingrqa.robustness.specification_curve`'s table (one row per specification) and
     summary. Filled markers: beyond chance (p < α); open: within chance. Grey band: each specification's 95 %
     permutation band (its mean as a line); dotted: the 95 % band of the best of k on permuted data."""
     t = table.sort_values("headline_pct", kind="stable").reset_index()

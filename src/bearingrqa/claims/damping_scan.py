@@ -4,7 +4,7 @@ The damping is the model's one assumption without numbers (SPEC §2: c = c0 (1 �
 (1 + k_f (f_s − f_ref)/f_span), default c0 = 300 N·s/m, k_ric = 0.5). Each point of a grid over c0 and k_ric (and,
 optionally, the vertical load F_y and a factor on both waviness amplitudes) is a model sweep over RIC at the scan's
 speeds, run through the model's own preprocessing and RQA, and scored by the three statistics of the model page's
-verdicts (:mod:`bearingrqa.analysis.model_verdicts`) with their permutation chance levels. The scan's clearances
+verdicts (:mod:`bearingrqa.robustness.model_statistics`) with their permutation chance levels. The scan's clearances
 are taken evenly from the model sweep's own grid (``ric_points`` at most), so its default point repeats cases of
 the main sweep; each speed records at least enough revolutions for one analysis window.
 """
@@ -21,9 +21,8 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from bearingrqa.analysis.model_verdicts import MODEL_STATISTICS, criterion_met, model_null, model_shares
-from bearingrqa.analysis.settings import SCAN_AXES, DampingScanSettings
-from bearingrqa.analysis.significance import three_way_verdict
+from bearingrqa.claims.settings import SCAN_AXES, DampingScanSettings
+from bearingrqa.robustness import MODEL_STATISTICS, criterion_met, model_null, model_shares, three_way_verdict
 
 SCAN_AXIS_UNITS = {"c0_Ns_per_m": "N s/m", "k_ric": "1", "force_y_N": "N", "waviness_scale": "1"}
 SCAN_AXIS_LABELS = {"c0_Ns_per_m": "damping c0 (N·s/m)", "k_ric": "clearance slope k_ric (1)",
@@ -58,12 +57,12 @@ def simulate_point(config: dict[str, Any], point: dict[str, float], settings: Da
                    ) -> tuple[np.ndarray, np.ndarray, list[str], xr.Dataset | None]:
     """Spread of the Poincaré points of ÿ (speed, ric; m/s²), the window means of the model quantifiers
     (quantifier, speed, ric), their names and (with ``evidence_draws``) the point's model evidence for the claims
-    ledger (:func:`bearingrqa.analysis.evidence.model_evidence`), through :func:`simulate_sweep`,
+    ledger (:func:`bearingrqa.claims.evidence.model_evidence`), through :func:`simulate_sweep`,
     :func:`model_windows` and :func:`model_rqa` exactly as the main model branch."""
-    from bearingrqa.analysis.evidence import model_evidence
-    from bearingrqa.analysis.model_verdicts import MINIMA_QUANTIFIERS, poincare_spread
+    from bearingrqa.claims.evidence import model_evidence
     from bearingrqa.experiment import Preprocessing, model_rqa, model_windows
     from bearingrqa.model import simulate_sweep
+    from bearingrqa.robustness import MINIMA_QUANTIFIERS, poincare_spread
     from bearingrqa.rqa import EmbeddingSettings, RQASettings
 
     spreads, means, sims, rqas = [], [], [], []
@@ -115,12 +114,12 @@ def scan(config: dict[str, Any], points: pd.DataFrame, settings: DampingScanSett
          claim_settings=None) -> xr.Dataset:
     """Simulate and score every point of ``points`` (rows of :meth:`DampingScanSettings.grid`); dims ``point`` and
     ``speed``. ``rng(point)`` gives each point's generator of its permutations; ``progress(point, values,
-    seconds)`` is called after each point. With ``claim_settings`` (:class:`~bearingrqa.analysis.claims.
+    seconds)`` is called after each point. With ``claim_settings`` (:class:`~bearingrqa.claims.registry.
     ClaimSettings`) every model-class claim of the ledger is also evaluated at each point (dims ``claim``,
     ``draw``) with the roughness of its model RQA."""
-    from bearingrqa.analysis.claims import ClaimData
-    from bearingrqa.analysis.evidence import rqa_roughness
-    from bearingrqa.analysis.ledger import point_claims
+    from bearingrqa.claims.across_laws import point_claims
+    from bearingrqa.claims.evidence import rqa_roughness
+    from bearingrqa.claims.registry import ClaimData
 
     rics = np.asarray(settings.ric_um, dtype=float)
     records = []
@@ -172,7 +171,7 @@ def scan_dataset(points: pd.DataFrame, records: Sequence[tuple[int, dict[str, An
                 **{a: ("point", points.loc[idx, a].to_numpy(float), {"units": SCAN_AXIS_UNITS[a]}) for a in SCAN_AXES}},
     )
     if all("claims" in rec for _, rec in records):
-        from bearingrqa.analysis.claims import MODEL_CLAIMS
+        from bearingrqa.claims.catalogue import MODEL_CLAIMS
 
         def claim_field(name):
             return np.stack([rec["claims"][name] for _, rec in records])

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from bearingrqa.analysis.model_verdicts import MINIMA_QUANTIFIERS, poincare_spread
+from bearingrqa.robustness import MINIMA_QUANTIFIERS, poincare_spread
 
 
 def _at(time_s: np.ndarray, series: np.ndarray, t: np.ndarray) -> np.ndarray:

@@ -18,17 +18,30 @@ Arrays have the clearance on their last axis; RIC in µm.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from bearingrqa.robustness.nulls import NullSummary, summarise_null
+
 STUDY_BREAK_UM = 30.0        # the study's bifurcation clearance
+
+
 BAND_LOW_UM = 5.0            # spreads below this RIC are left out (the fluctuating small-clearance range)
+
+
 TOL_UM = 5.0                 # "near 30 µm" = within 30 ± 5 µm
+
+
 QUIET_RATIO = 2.0            # spread above 30 µm at least twice the spread below
+
+
 MIN_FROM_UM = 10.0           # minima searched over RIC ≥ 10 µm
+
+
 MINIMA_SHARE = 1.0 / 3.0     # "some quantifiers": at least a third of the (quantifier, speed) pairs
+
+
 MIN_POINTS = 3               # clearances needed for a step or a minimum
+
 
 #: verdict key → (statistic, criterion in words)
 MODEL_STATISTICS = {
@@ -152,39 +165,6 @@ def permute_along_ric(values: np.ndarray, columns: np.ndarray, n_perm: int, rng:
     out = np.broadcast_to(v, (n_perm, *v.shape)).copy()
     out[..., idx] = sub
     return out
-
-
-@dataclass(frozen=True)
-class NullSummary:
-    """A statistic against its null: observed, null mean, 95 % band, one-sided p, chance of the criterion."""
-
-    observed: float
-    null_mean: float
-    null_low: float
-    null_high: float
-    p_value: float
-    chance_pass: float
-    n_null: int
-
-    def as_dict(self) -> dict[str, float]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
-
-def summarise_null(observed: float, null: np.ndarray, passed: np.ndarray | None = None,
-                   level: float = 0.95) -> NullSummary:
-    """Null mean, central ``level`` band, p = (1 + #{null ≥ observed}) / (B + 1) (NaN draws left out) and the
-    share of null draws meeting the criterion (``passed``, bool per draw)."""
-    null = np.asarray(null, dtype=float).ravel()
-    finite = np.isfinite(null)
-    b = int(finite.sum())
-    if not np.isfinite(observed) or b == 0:
-        return NullSummary(float(observed), np.nan, np.nan, np.nan, np.nan, np.nan, b)
-    tail = (1.0 - level) / 2.0
-    lo, hi = np.quantile(null[finite], [tail, 1.0 - tail])
-    scale = max(1.0, abs(float(observed)))
-    p = (1.0 + np.sum(null[finite] >= observed - 1e-9 * scale)) / (b + 1.0)
-    chance = float(np.mean(np.asarray(passed).ravel()[finite])) if passed is not None else np.nan
-    return NullSummary(float(observed), float(null[finite].mean()), float(lo), float(hi), float(p), chance, b)
 
 
 def model_null(ric_um: np.ndarray, spread: np.ndarray | None, means: np.ndarray | None, n_perm: int,

@@ -1,12 +1,12 @@
 """The specification curve of the headline sensitivity (issue 24; Simonsohn, Simmons & Nelson 2020, *Nature Human
 Behaviour* 4, 1208–1214): the overall mean of the Table 7.10 analogue under every combination of the analysis
-choices of :mod:`bearingrqa.analysis.specification_grid`, each against its permutation null, with its bootstrap
+choices of :mod:`bearingrqa.specification_grid`, each against its permutation null, with its bootstrap
 interval, and the best of them against the max-over-specifications null.
 
-The statistics are those of :mod:`bearingrqa.analysis.significance` (SPEC §13), computed for all specifications at
+The statistics are those of :mod:`bearingrqa.significance` (SPEC §13), computed for all specifications at
 once, so that their correlation is kept:
 
-* one RQA choice (an :class:`~bearingrqa.analysis.specification_grid.RQASpec`) gives the windows' values
+* one RQA choice (an :class:`~bearingrqa.specification_grid.RQASpec`) gives the windows' values
   (rqa, bearing, ric, speed, quantifier, window); each aggregation turns them into a recording's value; all
   (RQA, aggregation) pairs are stacked on the quantifier axis of :func:`significance.hit_tables`, the bases are its
   basis axis, so one call scores every specification of a fit;
@@ -39,28 +39,22 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from bearingrqa.analysis.criteria import NOT_ASSESSED, verdict_of
-from bearingrqa.analysis.sensitivity import (
+from bearingrqa.robustness.effects import bootstrap_means
+from bearingrqa.robustness.nulls import _chunk_size, _chunks, hit_tables, nanmean, p_values, percentile_band
+from bearingrqa.robustness.settings import SPAWN_KEY
+from bearingrqa.robustness.significance import MEAN_TOLERANCE_PP, assessment_reason
+from bearingrqa.robustness.specification_grid import SPEC_CHOICES, SpecificationSettings
+from bearingrqa.robustness.verdicts import NOT_ASSESSED, verdict_of
+from bearingrqa.sensitivity import (
+    BASES,
     TABLE_QUANTIFIERS,
     SensitivitySettings,
     clearance_x,
+    fit_names,
     middle_slice,
     study_table_7_10,
     window_values,
 )
-from bearingrqa.analysis.settings import BASES, SPAWN_KEY, fit_names
-from bearingrqa.analysis.significance import (
-    MEAN_TOLERANCE_PP,
-    _chunk_size,
-    _chunks,
-    _nanmean,
-    assessment_reason,
-    bootstrap_means,
-    hit_tables,
-    p_values,
-    percentile_band,
-)
-from bearingrqa.analysis.specification_grid import SPEC_CHOICES, SpecificationSettings
 
 #: SeedSequence stream of the curve (spawn key (13013, 24, 1): permutations, (13013, 24, 2): bootstrap).
 STREAM = 24
@@ -78,7 +72,7 @@ def aggregate_windows(values: np.ndarray, how: str, axis: int = -1) -> np.ndarra
     """A recording's value from its windows along ``axis``: ``mean`` or ``median`` of the finite ones (NaN if
     none)."""
     if how == "mean":
-        return _nanmean(values, axis)
+        return nanmean(values, axis)
     if how == "median":
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # a recording without windows stays NaN
@@ -99,7 +93,7 @@ def spec_headlines(tables: np.ndarray, n_groups: int, n_quantifiers: int) -> np.
     group)."""
     cells = tables[..., : n_groups * n_quantifiers, :-1]
     cells = cells.reshape(*cells.shape[:-2], n_groups, n_quantifiers, cells.shape[-1])
-    return _nanmean(_nanmean(cells, -1), -1)
+    return nanmean(nanmean(cells, -1), -1)
 
 
 # ---- the arrays of the curve ----------------------------------------------------------------------------------

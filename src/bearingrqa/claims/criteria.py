@@ -17,14 +17,8 @@ tolerance and, where chance alone can meet the criterion, a null distribution of
   permuted along their axis, or an exact count of orderings.
 * ``printed`` — arithmetic on the study's printed numbers against its text, within the printed rounding.
 
-The verdict rule (:func:`verdict_of`): an *effect* claim (something happens) is ``reproduced`` when its criterion
-holds and its statistic is beyond chance (one-sided p < α), ``indistinguishable from chance`` when it holds but
-chance alone meets it as often (p ≥ α), ``not reproduced`` when it fails. An *absence* claim (nothing happens, e.g.
-insensitivity) is ``reproduced`` when its statistic is within the bound and not beyond chance (p ≥ α), ``not
-reproduced`` when the effect is beyond chance or beyond the bound, and ``indistinguishable from chance`` when the
-null itself exceeds the bound (the data cannot show an absence). A claim without a null (constancy, printed
-numbers, deterministic one-window curves) is ``reproduced`` or ``not reproduced`` by its tolerance alone.
-p-values: ``(1 + #{null at least as extreme}) / (B + 1)``.
+The verdict rule is :func:`bearingrqa.robustness.verdict_of` (its docstring); p-values:
+``(1 + #{null at least as extreme}) / (B + 1)``.
 """
 
 from __future__ import annotations
@@ -34,11 +28,18 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from bearingrqa.analysis.model_verdicts import share, summarise_null
+from bearingrqa.robustness import (  # noqa: F401 (the verdict vocabulary and nanmean: the chapters read them as K.*)
+    CHANCE,
+    NOT_ASSESSED,
+    NOT_REPRODUCED,
+    REPRODUCED,
+    VERDICTS,
+    nanmean,
+    share,
+    summarise_null,
+    verdict_of,
+)
 
-REPRODUCED, NOT_REPRODUCED, CHANCE, NOT_ASSESSED = (
-    "reproduced", "not reproduced", "indistinguishable from chance", "not assessed")
-VERDICTS = (REPRODUCED, NOT_REPRODUCED, CHANCE, NOT_ASSESSED)
 KINDS = ("location", "trend", "insensitivity", "constancy", "periodicity", "comparison", "printed", "composite",
          "chance entry")
 
@@ -69,24 +70,6 @@ class Outcome:
         out = asdict(self)
         out.pop("null_met")
         return out
-
-
-def verdict_of(met: bool | None, p_value: float, alpha: float, absence: bool = False,
-               null_exceeds: bool = False) -> str:
-    """The ledger's verdict rule (module docstring). ``null_exceeds``: for an absence claim, the null's mean is
-    beyond the bound (chance alone fails the bound)."""
-    if met is None:
-        return NOT_ASSESSED
-    has_p = p_value is not None and np.isfinite(p_value)
-    if absence:
-        if not has_p:
-            return REPRODUCED if met else NOT_REPRODUCED
-        if p_value < alpha:
-            return NOT_REPRODUCED
-        return REPRODUCED if met else (CHANCE if null_exceeds else NOT_REPRODUCED)
-    if not met:
-        return NOT_REPRODUCED
-    return REPRODUCED if not has_p or p_value < alpha else CHANCE
 
 
 def not_assessed(reason: str, **extra) -> Outcome:
@@ -123,9 +106,6 @@ def with_null(out: Outcome, null: np.ndarray, passed: np.ndarray | None, lower_i
     lo, hi = sorted((sign * s.null_low, sign * s.null_high))
     out.null_mean, out.null_low, out.null_high = sign * s.null_mean, lo, hi
     return out
-
-
-# ---- array helpers --------------------------------------------------------------------------------------------
 
 
 def permuted(values: np.ndarray, n_perm: int, rng: np.random.Generator, axis: int = -1,
@@ -201,17 +181,6 @@ def variation(means: np.ndarray) -> np.ndarray:
     return np.where(n >= 2, cv, np.nan)
 
 
-def _nanmean(a: np.ndarray, axis=None) -> np.ndarray:
-    a = np.asarray(a, dtype=float)
-    ok = np.isfinite(a)
-    n = ok.sum(axis=axis)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(n > 0, np.where(ok, a, 0.0).sum(axis=axis) / np.maximum(n, 1), np.nan)
-
-
-# ---- the kinds --------------------------------------------------------------------------------------------------
-
-
 def curve_share(values: np.ndarray, curve_stat, hold, min_share: float, n_perm: int, rng: np.random.Generator,
                 alpha: float, describe, shared: Sequence[int] = (), strict: bool = False) -> Outcome:
     """Share of curves (rows of ``values`` (..., level)) for which ``hold(curve_stat(v))`` is true; criterion: share
@@ -257,11 +226,11 @@ def trend(levels: np.ndarray, values: np.ndarray, sign: int, min_rho: float, n_p
     """Mean over rows of sign × Spearman ρ(values (..., level), levels); criterion ≥ ``min_rho``. Null: levels
     permuted per row."""
     rho = sign * spearman(levels, values)
-    observed = float(_nanmean(rho))
+    observed = float(nanmean(rho))
     if not np.isfinite(observed):
         return not_assessed("fewer than 3 finite levels per curve for a rank correlation")
     null_rho = sign * spearman(levels, permuted(values, n_perm, rng))
-    null = _nanmean(null_rho.reshape(n_perm, -1), axis=1)
+    null = nanmean(null_rho.reshape(n_perm, -1), axis=1)
     direction = "increasing" if sign > 0 else "decreasing"
     out = Outcome(statistic=observed, criterion_met=bool(observed >= min_rho),
                   statistic_text=f"mean Spearman ρ ({direction}) {observed:.2f} over {np.isfinite(rho).sum()} {what}")
@@ -274,9 +243,9 @@ def insensitivity(values: np.ndarray, bound: float, n_perm: int, rng: np.random.
     ``bound`` and not beyond chance. Null: the windows of a row permuted across its levels (rows whose levels
     have one window each are deterministic: no null from them)."""
     v = np.asarray(values, dtype=float)
-    means = _nanmean(v, axis=-1)
+    means = nanmean(v, axis=-1)
     cv = variation(means)
-    observed = float(_nanmean(cv))
+    observed = float(nanmean(cv))
     if not np.isfinite(observed):
         return not_assessed("fewer than 2 levels with values")
     out = Outcome(statistic=observed, criterion_met=bool(observed <= bound), absence=True,
@@ -287,8 +256,8 @@ def insensitivity(values: np.ndarray, bound: float, n_perm: int, rng: np.random.
         rows = v[replicated]
         flat = rows.reshape(rows.shape[0], -1)
         perm = permuted(flat, n_perm, rng).reshape(n_perm, *rows.shape)
-        null = _nanmean(variation(_nanmean(perm, axis=-1)), axis=1)
-        obs_rep = float(_nanmean(cv[replicated]))
+        null = nanmean(variation(nanmean(perm, axis=-1)), axis=1)
+        obs_rep = float(nanmean(cv[replicated]))
         rep = Outcome(statistic=obs_rep)
         with_null(rep, null, null <= bound)
         out.p_value, out.n_null, out.chance_pass = rep.p_value, rep.n_null, rep.chance_pass
@@ -305,7 +274,7 @@ def constancy(values: np.ndarray, target: float, tol: float, alpha: float, n_boo
     """Largest |level mean − target| of ``values`` (..., level, window); criterion ≤ ``tol``. No permutation
     chance (reordering leaves it); a bootstrap interval over the windows when they are replicated."""
     v = np.asarray(values, dtype=float)
-    means = _nanmean(v, axis=-1)
+    means = nanmean(v, axis=-1)
     dev = np.abs(means - target)
     if not np.isfinite(dev).any():
         return not_assessed("no level means")
@@ -321,7 +290,7 @@ def constancy(values: np.ndarray, target: float, tol: float, alpha: float, n_boo
             idx = (rng.random(v.shape) * nw[..., None]).astype(int)
             order = np.argsort(~np.isfinite(v), axis=-1, kind="stable")
             packed = np.take_along_axis(v, order, axis=-1)
-            draws[b] = np.nanmax(np.abs(_nanmean(np.take_along_axis(packed, idx, axis=-1), axis=-1) - target))
+            draws[b] = np.nanmax(np.abs(nanmean(np.take_along_axis(packed, idx, axis=-1), axis=-1) - target))
         out.interval = tuple(float(q) for q in np.percentile(draws, [2.5, 97.5]))
         out.interval_what = "bootstrap 95 % interval over windows"
     return finish(out, alpha)

@@ -1,6 +1,6 @@
 """The grid of the specification curve (issue 24): the analysis choices of the headline sensitivity and their values,
 config section ``robustness.specifications``. Light on purpose (numpy and pandas only), so that the workflow can lay
-out its jobs from it while it parses; the curve itself is :mod:`bearingrqa.analysis.specification`.
+out its jobs from it while it parses; the curve itself is :mod:`bearingrqa.specification`.
 
 A *specification* is one value of every choice. The choices split in two:
 
@@ -27,7 +27,8 @@ from typing import Any
 
 import pandas as pd
 
-from bearingrqa.analysis.settings import BASES, _config_error
+from bearingrqa.config_keys import config_error
+from bearingrqa.sensitivity import BASES
 
 #: Every choice, the order of the table's columns and of the figure's dot matrix (RQA choices first).
 SPEC_CHOICES = ("threshold", "rate", "embedding", "norm", "fit", "basis", "aggregation")
@@ -89,15 +90,15 @@ class RQASpec:
 
 def _values(sec: dict[str, Any], key: str) -> tuple:
     if key not in sec:
-        raise _config_error(f"config section '{SECTION}' lacks the key '{key}'")
+        raise config_error(f"config section '{SECTION}' lacks the key '{key}'")
     values = tuple(sec[key])
     if not values:
-        raise _config_error(f"config key '{SECTION}.{key}' must list at least one value")
+        raise config_error(f"config key '{SECTION}.{key}' must list at least one value")
     if len(set(values)) != len(values):
-        raise _config_error(f"config key '{SECTION}.{key}' = {list(values)} has duplicates")
+        raise config_error(f"config key '{SECTION}.{key}' = {list(values)} has duplicates")
     for v in values:
         if key in ALLOWED and v not in ALLOWED[key]:
-            raise _config_error(f"config key '{SECTION}.{key}' = {list(values)}: {v!r} is not one of "
+            raise config_error(f"config key '{SECTION}.{key}' = {list(values)}: {v!r} is not one of "
                                 f"{list(ALLOWED[key])}")
     return values
 
@@ -125,7 +126,7 @@ class SpecificationSettings:
         sec = config["robustness"]["specifications"]
         rates = tuple(float(r) for r in _values(sec, "rate"))
         if any(not 0.0 < r < 1.0 for r in rates):
-            raise _config_error(f"config key '{SECTION}.rate' = {list(rates)}: every rate must lie in (0, 1)")
+            raise config_error(f"config key '{SECTION}.rate' = {list(rates)}: every rate must lie in (0, 1)")
         return cls(
             rate=rates, threshold=_values(sec, "threshold"), epsilon_std=float(sec["epsilon_std"]),
             embedding=_values(sec, "embedding"), norm=_values(sec, "norm"), fit=_values(sec, "fit"),

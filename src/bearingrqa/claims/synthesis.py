@@ -1,0 +1,217 @@
+"""The claims of §7.5 and chapter 8, the synthesis (S1r, S1br, S2–S9): the study's conclusions, the model and
+the experiment together, and clearance monitoring.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bearingrqa.claims import criteria as K
+from bearingrqa.claims.criteria import Outcome, not_assessed
+from bearingrqa.claims.experiment_claims import _e15, _rms_table
+from bearingrqa.claims.model_response import _step_in
+from bearingrqa.claims.registry import (
+    MODEL_OUT,
+    MON_OUT,
+    SENS_OUT,
+    STUDY_BREAK_UM,
+    Chapter,
+    ClaimData,
+    _rics,
+)
+from bearingrqa.claims.settings import ClaimSettings
+
+chapter = Chapter("§7.5 and chapter 8, the synthesis")
+claim = chapter.claim
+
+
+def _run_means(d: ClaimData):
+    sig = d.significance
+    if sig is None or sig.attrs.get("status", "ok") != "ok":
+        return None
+    return sig.sel(fit=sig.attrs["headline_fit"], basis="mounted", column="mean")
+
+
+@claim("S1r", "7.5", "In this run ENTR, TT and RPDE identify the optimal clearance with about 80 %.", "experiment",
+       "location", "the mean sensitivity of each of ENTR, TT, RPDE (headline table) at least 80 − {about_pp:g} %; "
+       "p: the largest of their permutation p", SENS_OUT, figure="robustness_sensitivity_null")
+def _s1r(d: ClaimData, s: ClaimSettings) -> Outcome:
+    sel = _run_means(d)
+    if sel is None:
+        return not_assessed("needs the sensitivity significance (≥ 3 clearances, ≥ 2 bearings)")
+    three = ["ENTR", "TT", "RPDE"]
+    obs = sel["observed_pct"].sel(quantifier_row=three).values
+    p = sel["p_permutation"].sel(quantifier_row=three).values
+    out = Outcome(statistic=float(obs.min()), criterion_met=bool((obs >= 80 - s.about_pp).all()),
+                  p_value=float(np.nanmax(p)), n_null=int(d.significance.attrs.get("permutations", 0)),
+                  null_mean=float(sel["null_mean_pct"].sel(quantifier_row=three).mean()),
+                  statistic_text=", ".join(f"{q} {v:.1f} %" for q, v in zip(three, obs, strict=True)),
+                  chance_text="permutation null mean "
+                              f"{float(sel['null_mean_pct'].sel(quantifier_row=three).mean()):.1f} %")
+    return K.finish(out, s.alpha)
+
+
+@claim("S1br", "8.3.3", "In this run every quantifier exceeds 70 %.", "experiment", "location",
+       "every quantifier's mean sensitivity (headline table) above 70 %; p: the largest permutation p", SENS_OUT,
+       figure="robustness_sensitivity_null")
+def _s1br(d: ClaimData, s: ClaimSettings) -> Outcome:
+    sel = _run_means(d)
+    if sel is None:
+        return not_assessed("needs the sensitivity significance (≥ 3 clearances, ≥ 2 bearings)")
+    sel = sel.sel(quantifier_row=[q for q in sel["quantifier_row"].values if q != "mean"])
+    obs = sel["observed_pct"].values
+    out = Outcome(statistic=float(np.nanmin(obs)), criterion_met=bool((obs > 70.0).all()),
+                  p_value=float(np.nanmax(sel["p_permutation"].values)),
+                  n_null=int(d.significance.attrs.get("permutations", 0)),
+                  null_mean=float(np.nanmean(sel["null_mean_pct"].values)),
+                  statistic_text=f"quantifier means {np.nanmin(obs):.1f}–{np.nanmax(obs):.1f} %",
+                  chance_text=f"permutation null mean {np.nanmean(sel['null_mean_pct'].values):.1f} %")
+    return K.finish(out, s.alpha)
+
+
+@claim("S2", "8.1", "The model's bifurcation points mark the optimal operation (in the normal class).", "model",
+       "location", "per speed the fitted step of the Poincaré spread (M4's statistic) lies in CN ({cn_low:g}–"
+       "{cn_high:g} µm); at more than {majority} of the speeds", MODEL_OUT, figure="fig7_04_", needs=("model",))
+def _s2(d: ClaimData, s: ClaimSettings) -> Outcome:
+    lo, hi = s.normal_um
+    return _step_in(d, s, "S2", lo, hi)
+
+
+@claim("S3", "8.3.1", "The damping depends on the clearance (stated as proven).", "model", "comparison",
+       "needs measured damping", (), figure="fig7_01_")
+def _s3(d: ClaimData, s: ClaimSettings) -> Outcome:
+    return not_assessed("the study prints no damping data; testing it needs measured damping (e.g. logarithmic "
+                        "decrement or half-power bandwidth of impact tests) of the mounted bearing at several "
+                        "clearances and speeds")
+
+
+@claim("S4", "8.3.1", "The clearance-dependent damping removes unexplained fluctuations of the RQA.", "model",
+       "comparison", "damping-law scan at the model's c0: the roughness (mean |second difference| over RIC of the "
+       "model quantifiers' window means, relative to their mean) with the model's k_ric ≤ {smoother_ratio} × that "
+       "with k_ric = 0", ("results/robustness/damping_scan.nc",), figure="claims_damping_laws")
+def _s4(d: ClaimData, s: ClaimSettings) -> Outcome:
+    sc = d.scan
+    if sc is None or "roughness" not in sc:
+        return not_assessed("needs the damping-law scan with k_ric = 0 and the model's k_ric at the model's c0")
+    c0, k = float(sc.attrs["model_c0"]), float(sc.attrs["model_k_ric"])
+    c0s, ks, rough = sc["c0_Ns_per_m"].values, sc["k_ric"].values, sc["roughness"].values
+    with_k = rough[np.isclose(c0s, c0) & np.isclose(ks, k)]
+    without = rough[np.isclose(c0s, c0) & np.isclose(ks, 0.0)]
+    if with_k.size == 0 or without.size == 0 or k == 0:
+        return not_assessed(f"the scan needs k_ric = 0 and k_ric = {k:g} at c0 = {c0:g} N·s/m")
+    out = K.ratio_below(float(with_k[0]), float(without[0]), s.smoother_ratio, s.alpha,
+                        text=f"roughness with k_ric = {k:g} / with k_ric = 0 at c0 = {c0:g} N·s/m")
+    out.chance_text = "deterministic model laws compared: no sampling chance; tolerance only"
+    return out
+
+
+@claim("S5", "5.3, 8.3.1", "The second row's ~10 % smaller clearance changes the response only slightly.", "model",
+       "insensitivity", "needs a sweep with both rows at one clearance", ())
+def _s5(d: ClaimData, s: ClaimSettings) -> Outcome:
+    return not_assessed("this run simulates only model.row2_clearance_ratio = 0.9; testing it needs a second sweep "
+                        "with model.row2_clearance_ratio = 1.0 and a comparison of the two responses")
+
+
+def _model_minimum_near(d: ClaimData, s: ClaimSettings, cid: str, low: float, high: float) -> Outcome:
+    ev = d.model
+    rics = _rics(ev)
+    keep = rics >= 10.0
+    return K.location(rics[keep], ev["rms_ay"].values[:, keep], low, high, s.majority + 1e-9, s.permutations,
+                      s.rng(cid), s.alpha, what="speeds")
+
+
+def _both(model: Outcome, exp: Outcome, s: ClaimSettings) -> Outcome:
+    if model.verdict == K.NOT_ASSESSED or exp.verdict == K.NOT_ASSESSED:
+        return not_assessed("; ".join(o.reason for o in (model, exp) if o.reason))
+    p = np.nanmax([model.p_value, exp.p_value])
+    out = Outcome(statistic=float(min(model.statistic, exp.statistic)),
+                  criterion_met=bool(model.criterion_met and exp.criterion_met), p_value=float(p),
+                  n_null=int(min(model.n_null, exp.n_null)),
+                  null_mean=float(np.nanmax([model.null_mean, exp.null_mean])),
+                  statistic_text=f"model: {model.statistic_text}; experiment: {exp.statistic_text}",
+                  chance_text=f"model: {model.chance_text}; experiment: {exp.chance_text}; p = the larger")
+    return K.finish(out, s.alpha)
+
+
+@claim("S6", "8.1", "The optimal clearance, about 30 µm in the normal class, is found by model and experiment "
+       "together.", "experiment", "location",
+       "the model's smallest RMS of ÿ over RIC ≥ 10 µm lies in CN ({cn_low:g}–{cn_high:g} µm) at more than "
+       "{majority} of the speeds, and the experiment's smallest raw RMS in CN for more than {majority} of the "
+       "(bearing, speed) series (E15)", MODEL_OUT + ("results/monitoring/features.csv",), needs=("model",))
+def _s6(d: ClaimData, s: ClaimSettings) -> Outcome:
+    lo, hi = s.normal_um
+    return _both(_model_minimum_near(d, s, "S6", lo, hi), _e15(d, s), s)
+
+
+@claim("S7", "8.1", "The smallest vibration amplitude is at about 30 µm in both model and experiment.",
+       "experiment", "location",
+       "the model's smallest RMS of ÿ over RIC ≥ 10 µm within {near_low:g}–{near_high:g} µm at more than "
+       "{majority} of the speeds, and the experiment's smallest raw RMS there for more than {majority} of the "
+       "(bearing, speed) series", MODEL_OUT + ("results/monitoring/features.csv",), needs=("model",))
+def _s7(d: ClaimData, s: ClaimSettings) -> Outcome:
+    lo, hi = STUDY_BREAK_UM - s.near_um, STUDY_BREAK_UM + s.near_um
+    got = _rms_table(d)
+    if got is None:
+        exp = not_assessed("needs the monitoring features (raw RMS per recording)")
+    else:
+        v, rics = got
+        exp = K.location(rics, v, lo, hi, s.majority + 1e-9, s.permutations, s.rng("S7e"), s.alpha,
+                         what="(bearing, speed) series")
+    return _both(_model_minimum_near(d, s, "S7", lo, hi), exp, s)
+
+
+MIN_GROUPS = 5   # fewer groups: a bootstrap over them gives no interval worth the name
+
+
+MIN_GAIN = 0.10  # "estimates the clearance": an MAE at least 10 % below the dummy's
+
+
+def _gain_row(d: ClaimData, a: str, b: str):
+    c = d.comparisons
+    if c is None:
+        return None
+    rows = c[(c["task"] == "regression") & (c["scope"] == "pooled") & (c["a"] == a) & (c["b"] == b)
+             & (c["status"] == "ok")]
+    return rows.iloc[0] if len(rows) else None
+
+
+@claim("S8", "8, 8.4", "RQA can monitor the clearance online: it estimates the clearance of unseen bearings.",
+       "experiment", "comparison",
+       f"pooled regression, leave one bearing out, ≥ {MIN_GROUPS} bearings: the gain of the RQA-only model over the "
+       f"dummy (MAE difference) has its 95 % bootstrap interval above 0 and the RQA MAE is ≥ {100 * MIN_GAIN:.0f} % "
+       "below the dummy's", MON_OUT, page="monitoring", figure="monitoring_predicted_vs_true")
+def _s8(d: ClaimData, s: ClaimSettings) -> Outcome:
+    r = _gain_row(d, "rqa", "dummy")
+    if r is None or r["n_groups"] < MIN_GROUPS:
+        return not_assessed(f"needs a pooled RQA regression over ≥ {MIN_GROUPS} bearings (monitoring stage)")
+    met = bool(r["value_a"] <= (1 - MIN_GAIN) * r["value_b"])
+    out = Outcome(statistic=float(r["gain"]), criterion_met=met, interval=(float(r["low"]), float(r["high"])),
+                  interval_what="paired bootstrap 95 % interval of the gain over bearings",
+                  statistic_text=f"MAE {r['value_a']:.2f} (RQA) against {r['value_b']:.2f} (dummy)",
+                  chance_text=f"the dummy (training mean): MAE {r['value_b']:.2f}; chance = gain 0")
+    out = K.finish(out, s.alpha)
+    if r["low"] <= 0 <= r["high"]:  # the gain's interval holds 0: what the dummy (chance) gives
+        out.verdict = K.CHANCE
+    elif r["high"] < 0:  # worse than the dummy
+        out.verdict = K.NOT_REPRODUCED
+    return out
+
+
+@claim("S9", "8", "RQA adds to the classical vibration indicators (implied by proposing it for monitoring).",
+       "experiment", "comparison",
+       f"pooled regression, ≥ {MIN_GROUPS} bearings: the gain of RQA + classical over classical alone has its 95 % "
+       "bootstrap interval above 0 (an interval on 0: indistinguishable from chance)", MON_OUT, page="monitoring",
+       figure="monitoring_predicted_vs_true")
+def _s9(d: ClaimData, s: ClaimSettings) -> Outcome:
+    r = _gain_row(d, "both", "classical")
+    if r is None or r["n_groups"] < MIN_GROUPS:
+        return not_assessed(f"needs a pooled comparison over ≥ {MIN_GROUPS} bearings (monitoring stage)")
+    out = Outcome(statistic=float(r["gain"]), criterion_met=bool(r["high"] >= 0),
+                  interval=(float(r["low"]), float(r["high"])),
+                  interval_what="paired bootstrap 95 % interval of the gain over bearings",
+                  statistic_text=f"MAE {r['value_a']:.2f} (both) against {r['value_b']:.2f} (classical)",
+                  chance_text="gain 0: RQA adds nothing")
+    out = K.finish(out, s.alpha)
+    if r["low"] <= 0 <= r["high"]:
+        out.verdict = K.CHANCE
+    return out
