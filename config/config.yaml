@@ -218,7 +218,50 @@ claims:
   mean_tol_pp: 10.0                  # this run "about 73 %": within ± this (as the sensitivity page)
   printed_tol_pp: 0.005              # the rounding of a percentage printed with two decimals
   about_um: 0.25                     # "~2-3.5 µm": the range widened by this
+  quiet_ratio: 2.0                   # "small amplitudes up to 30 µm": the spread above 30 µm ≥ this × that below
   permutations: 1000                 # null draws of each claim (seeded per claim from robustness.seed / seed)
+  # Fragility (issue 28): every computed verdict is re-judged with each tolerance its criterion names set to its
+  # strict and to its lenient value; a verdict that changes is 'fragile', and the ledger names the value where it
+  # flips. A width or an upper bound is halved (strict) and doubled (lenient); a lower bound on a ratio or a
+  # correlation is doubled (strict) and halved (lenient); a share ("nearly all") and a reduction ("removes
+  # fluctuations") have their distance from 1 halved and doubled. The study's own words are not re-judged:
+  # majority ("more than half"), small_ric_um (its 0-12 µm) and the clearance classes.
+  strict:
+    near_um: 2.5
+    jump_tol_um: 1.0
+    most: 0.9
+    min_rho: 1.0
+    cv_bound: 0.025
+    constancy_tol: 0.025
+    closed_ratio: 0.025
+    negligible_ratio: 0.05
+    small_ratio: 0.1
+    quiet_ratio: 4.0
+    fluctuation_ratio: 4.0
+    slight_rel: 0.05
+    smoother_ratio: 0.6
+    about_pp: 2.5
+    mean_tol_pp: 5.0
+    printed_tol_pp: 0.0025
+    about_um: 0.125
+  lenient:
+    near_um: 10.0
+    jump_tol_um: 4.0
+    most: 0.6
+    min_rho: 0.25
+    cv_bound: 0.1
+    constancy_tol: 0.1
+    closed_ratio: 0.1
+    negligible_ratio: 0.2
+    small_ratio: 0.4
+    quiet_ratio: 1.0
+    fluctuation_ratio: 1.0
+    slight_rel: 0.2
+    smoother_ratio: 0.9
+    about_pp: 10.0
+    mean_tol_pp: 20.0
+    printed_tol_pp: 0.01
+    about_um: 0.5
 
 # §14 Clearance monitoring (beyond the study, issue 14): features of every recording from the windows the RQA
 # uses — the 12 RQA quantifiers and classical indicators of the raw (m/s², before the z-score) and of the

@@ -190,16 +190,21 @@ def test_printed_table_7_10_row_and_overall_means():
     assert t.loc["DET", "mean"] == 58
     assert speeds.to_numpy().mean() == pytest.approx(73.333, abs=1e-3)  # the text's 73.33 %
     e10 = _printed("E10")  # "by speed 73.50 %": the per-speed means give 73.33 however they are averaged
-    assert e10.verdict == K.NOT_REPRODUCED and e10.statistic == pytest.approx(73.333, abs=1e-3)
+    assert e10.verdict == K.INCONSISTENT and e10.statistic == pytest.approx(73.333, abs=1e-3)
+    assert e10.extra["inconsistency_pp"] == pytest.approx(0.167, abs=1e-3) and "0.17 pp" in e10.reason
     assert "80.00, 63.33, 60.00, 82.50, 80.83" in e10.statistic_text
 
 
 def test_printed_over_70_and_about_80():
-    s1 = _printed("S1")  # ENTR 78, TT 82, RPDE 86: mean 82 % (over 80 %, about 80 %)
-    assert s1.verdict == K.REPRODUCED and s1.statistic == pytest.approx(82.0)
-    s1b = _printed("S1b")  # every quantifier over 70 %: DET 58, L 66, T2 70, CLS 68, TRANS 68 are not
-    assert s1b.verdict == K.NOT_REPRODUCED and s1b.statistic == 58.0
-    assert all(q in s1b.statistic_text for q in ("DET 58", "L 66", "T2 70", "CLS 68", "TRANS 68"))
+    """Line 1497, one sentence read two ways: pooled means (S1: the three's 82 % > 80, all twelve's 73.33 % > 70)
+    and per quantifier (S1b: ENTR 78 % is not over 80, DET 58 % not over 70); the tighter part is the statistic."""
+    s1 = _printed("S1")
+    assert s1.verdict == K.REPRODUCED and s1.statistic == pytest.approx(82.0) and s1.bound == 80.0
+    assert "73.33 %" in s1.statistic_text and "pooled" in s1.statistic_text
+    s1b = _printed("S1b")
+    assert s1b.verdict == K.NOT_REPRODUCED and s1b.statistic == 58.0 and s1b.bound == 70.0
+    assert "ENTR" in s1b.statistic_text and "78.00 %" in s1b.statistic_text and "DET" in s1b.statistic_text
+    assert K.margin(s1b)[0] == pytest.approx(-12.0) and K.margin(s1)[0] == pytest.approx(2.0)
 
 
 def test_printed_clearance_reduction_at_25_and_32_um():
@@ -210,6 +215,7 @@ def test_printed_clearance_reduction_at_25_and_32_um():
     e8 = _printed("E8")
     assert e8.statistic == pytest.approx(dr.min()) and (e8.verdict == K.REPRODUCED) == bool(
         dr.between(2.0 - SETTINGS.about_um, 3.5 + SETTINGS.about_um).all())
+    assert e8.bound == pytest.approx(1.75) and K.margin(e8)[0] == pytest.approx(dr.min() - 1.75)
 
 
 # ---- the registry ----------------------------------------------------------------------------------------------------
@@ -225,6 +231,7 @@ def test_registry_holds_every_claim_of_spec_section_15(repo):
     assert ids <= set(REGISTRY), sorted(ids - set(REGISTRY))
     for c in REGISTRY.values():
         assert c.evidence in ("model", "experiment", "printed") and c.kind in K.KINDS and c.paraphrase
+        assert c.standing in ("study", "beyond the study")
         assert "{" not in c.criterion_text(SETTINGS)
 
 
@@ -242,7 +249,9 @@ def test_empty_run_is_not_assessed_with_reasons():
     assert set(assessed["evidence"]) == {"printed"}  # nothing but the printed tables without outputs
     assert (table.loc[table["verdict"] == K.NOT_ASSESSED, "reason"].str.len() > 10).all()
     c = counts(table)
-    assert c.loc["all", "all"] == len(REGISTRY)
+    beyond = [cid for cid, claim in REGISTRY.items() if claim.standing != "study"]
+    assert set(beyond) == {"E10r", "S8", "S9"}  # what the study does not claim is counted apart
+    assert c.loc["all", "all"] == len(REGISTRY) - len(beyond)
     assert isinstance(c, pd.DataFrame)
 
 

@@ -87,6 +87,8 @@ rule claims_ledger:
         csv=report(f"{CLAIMS_DIR}/claims.csv", caption="../report/claims.rst", category="Claims"),
         md=f"{CLAIMS_DIR}/claims.md",
         json=f"{CLAIMS_DIR}/claims.json",
+        glance=report("results/figures/claims_at_a_glance.png", caption="../report/claims.rst", category="Claims"),
+        glance_pdf="results/figures/claims_at_a_glance.pdf",
     params:
         claims=CLAIM_PARAMS,
         data_source=DATA_SOURCE,

@@ -121,7 +121,7 @@ rule report_notebook:
 # Thumbnails of the figures that carry each claim's evidence: every PNG the report pages show.
 CLAIM_FIGURES = sorted({p for paths in REPORT_INPUTS.values() for v in paths.values()
                         for p in ([v] if isinstance(v, str) else v) if str(p).endswith(".png")}
-                       | {str(rules.claims_damping_laws.output.png)})
+                       | {str(rules.claims_damping_laws.output.png), str(rules.claims_ledger.output.glance)})
 
 
 rule claims_page:
@@ -159,6 +159,7 @@ rule report_index:
         findings=expand(f"{REPORT_DIR}/{{notebook}}_findings.json", notebook=REPORT_NOTEBOOKS),
         ledger=rules.claims_ledger.output.json,  # every verdict (claims.smk)
         laws=rules.claims_damping_laws.output.json,
+        glance=rules.claims_ledger.output.glance,
     output:
         report(f"{REPORT_DIR}/index.html", caption="../report/index.rst", category="Report", labels={"page": "index"}),
     params:

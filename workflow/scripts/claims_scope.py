@@ -29,7 +29,7 @@ else:
         data_source=snakemake.params.data_source)
 source = "model" if scope == "model" else snakemake.params.data_source
 ids = [cid for cid, c in REGISTRY.items() if c.scope == scope]
-table, outcomes = evaluate(data, settings, ids)
+table, outcomes = evaluate(data, settings, ids, judge_fragility=True)
 meta = {"data_source": source, "alpha": settings.alpha, "scope": scope,
         "config_hash": provenance_attrs(snakemake.params.claims)["config_hash"]}
 write_ledger(ledger_records(table, outcomes), snakemake.output.json[: -len(".json")], meta)

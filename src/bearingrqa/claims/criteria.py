@@ -18,7 +18,12 @@ tolerance and, where chance alone can meet the criterion, a null distribution of
 * ``printed`` — arithmetic on the study's printed numbers against its text, within the printed rounding.
 
 The verdict rule is :func:`bearingrqa.robustness.verdict_of` (its docstring); p-values:
-``(1 + #{null at least as extreme}) / (B + 1)``.
+``(1 + #{null at least as extreme}) / (B + 1)``; the verdict reads p (the share of null draws that meet the criterion
+is shown beside it, for reference). Every outcome records its statistic in the criterion's own convention, the bound
+and the relation (≥, >, ≤, <, ≈), so its *margin* — the signed distance of the statistic from the bound, positive on
+the passing side — reads the way it is judged (:func:`margin`). "More than" a share is strict and "at least" is not,
+in every kind (``strict``). Where chance alone meets even the most extreme possible outcome with a probability of at
+least α (``best_chance``), the claim is *untestable at α*: no data could show it beyond chance.
 """
 
 from __future__ import annotations
@@ -40,6 +45,15 @@ from bearingrqa.robustness import (  # noqa: F401 (the verdict vocabulary and na
     verdict_of,
 )
 
+UNTESTABLE = "untestable at α"      # even the best possible outcome is met by chance with probability ≥ α
+CIRCULAR = "circular"               # the statistic reads what the virtual rig was given (a configured or printed input)
+INCONSISTENT = "printed inconsistency"  # the study's own printed numbers disagree (an arithmetic slip, with its size)
+#: Every verdict the ledger writes, in the order it counts them.
+LEDGER_VERDICTS = (*VERDICTS, UNTESTABLE, CIRCULAR, INCONSISTENT)
+RELATIONS = ("≥", ">", "≤", "<", "≈")
+#: The colour of each verdict on the report's pages and figures.
+VERDICT_COLOURS = {REPRODUCED: "#1a7f37", NOT_REPRODUCED: "#cf222e", CHANCE: "#9a6700", NOT_ASSESSED: "#6e7781",
+                   UNTESTABLE: "#8250df", CIRCULAR: "#0969da", INCONSISTENT: "#bc4c00"}
 KINDS = ("location", "trend", "insensitivity", "constancy", "periodicity", "comparison", "printed", "composite",
          "chance entry")
 
@@ -64,12 +78,46 @@ class Outcome:
     reason: str = ""
     verdict: str = NOT_ASSESSED
     extra: dict = field(default_factory=dict)
+    bound: float = np.nan           # the criterion's bound, in the statistic's own convention
+    relation: str = ""              # how the statistic must stand to the bound (RELATIONS); "" = no single bound
+    tolerance: float = np.nan       # for relation '≈': the allowed |statistic − bound|
+    best_chance: float = np.nan     # the chance of the most extreme possible outcome (untestable when ≥ α)
+    null_degenerate: bool = False   # every null draw gives the same value
     null_met: np.ndarray | None = field(default=None, repr=False)  # per null draw: criterion met (not saved)
 
     def as_dict(self) -> dict:
         out = asdict(self)
         out.pop("null_met")
         return out
+
+
+def meets(statistic: float, relation: str, bound: float, tolerance: float = np.nan) -> bool:
+    """Whether ``statistic`` stands to ``bound`` as ``relation`` says (a 1e-12 guard against rounding)."""
+    if relation == "≈":
+        return bool(abs(statistic - bound) <= tolerance + 1e-12)
+    return bool({"≥": statistic >= bound - 1e-12, ">": statistic > bound + 1e-12, "≤": statistic <= bound + 1e-12,
+                 "<": statistic < bound - 1e-12}[relation])
+
+
+def margin(out: Outcome) -> tuple[float, float]:
+    """(absolute, relative) signed distance of the statistic from its bound, positive on the passing side; the
+    relative one is over |bound| (over the tolerance for '≈'). NaN where the outcome has no single bound."""
+    if not out.relation or np.isnan(out.statistic) or not np.isfinite(out.bound):
+        return np.nan, np.nan
+    if out.relation == "≈":
+        m = out.tolerance - abs(out.statistic - out.bound)
+        scale = out.tolerance
+    else:
+        m = out.statistic - out.bound if out.relation in ("≥", ">") else out.bound - out.statistic
+        scale = abs(out.bound)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return float(m), (float(m / scale) if scale > 0 else np.nan)
+
+
+def bounded(out: Outcome, bound: float, relation: str, tolerance: float = np.nan) -> Outcome:
+    """Record the bound and relation of ``out``'s criterion (see :func:`margin`)."""
+    out.bound, out.relation, out.tolerance = float(bound), relation, float(tolerance)
+    return out
 
 
 def not_assessed(reason: str, **extra) -> Outcome:
@@ -80,6 +128,11 @@ def finish(out: Outcome, alpha: float, bound: float | None = None) -> Outcome:
     """Set the verdict and the chance text of an outcome from its fields."""
     null_exceeds = bound is not None and np.isfinite(out.null_mean) and out.null_mean > bound
     out.verdict = verdict_of(out.criterion_met, out.p_value, alpha, out.absence, null_exceeds)
+    if (out.verdict != NOT_ASSESSED and not out.absence and np.isfinite(out.best_chance)
+            and out.best_chance >= alpha):
+        out.verdict = UNTESTABLE
+        out.reason = (f"even the most extreme possible outcome is met by chance with probability "
+                      f"{out.best_chance:.3g} ≥ α = {alpha:g}")
     if not out.chance_text:
         out.chance_text = chance_words(out)
     return out
@@ -89,16 +142,27 @@ def chance_words(out: Outcome) -> str:
     """The chance level of an outcome in words (null mean and band, share of draws meeting the criterion)."""
     if out.n_null == 0 or not np.isfinite(out.null_mean):
         return "no chance level (see criterion)"
+    if out.null_degenerate:
+        return (f"no sampling chance: every one of the B = {out.n_null} permutations gives {out.null_mean:.3g} "
+                "(reordering the levels cannot change this statistic here); p reads the observed value against "
+                "that one value")
     band = f" (95 % band {out.null_low:.3g}–{out.null_high:.3g})" if np.isfinite(out.null_low) else ""
-    passed = (f"; criterion met by chance in {100 * out.chance_pass:.1f} % of draws"
-              if np.isfinite(out.chance_pass) else "")
+    passed = (f"; criterion met by chance in {100 * out.chance_pass:.1f} % of draws (for reference: the verdict "
+              "reads p)" if np.isfinite(out.chance_pass) else "")
     return f"null mean {out.null_mean:.3g}{band}, B = {out.n_null}{passed}"
 
 
-def with_null(out: Outcome, null: np.ndarray, passed: np.ndarray | None, lower_is_extreme: bool = False) -> Outcome:
+def with_null(out: Outcome, null: np.ndarray, passed: np.ndarray | None, lower_is_extreme: bool = False,
+              best: float | None = None) -> Outcome:
     """Fill the null fields of ``out`` from the null draws of its statistic (p one-sided: draws ≥ observed, or ≤
-    observed when ``lower_is_extreme``)."""
+    observed when ``lower_is_extreme``); ``best``: the most extreme value the statistic can take (a share's 1, a
+    correlation's ±1), whose p is the chance of the best possible outcome (``best_chance``)."""
     sign = -1.0 if lower_is_extreme else 1.0
+    draws = np.asarray(null, dtype=float).ravel()
+    finite = draws[np.isfinite(draws)]
+    out.null_degenerate = bool(finite.size > 1 and np.all(finite == finite[0]))
+    if best is not None and finite.size:
+        out.best_chance = float(summarise_null(sign * best, sign * finite).p_value)
     s = summarise_null(sign * out.statistic, sign * np.asarray(null, dtype=float), passed)
     if passed is not None:
         out.null_met = np.asarray(passed, dtype=bool).ravel()
@@ -195,15 +259,16 @@ def curve_share(values: np.ndarray, curve_stat, hold, min_share: float, n_perm: 
     null = share(hold(null_stat), ~np.isnan(null_stat), tuple(range(1, null_stat.ndim)))
     crit = (lambda x: x > min_share + 1e-12) if strict else (lambda x: x >= min_share - 1e-12)
     out = Outcome(statistic=observed, criterion_met=bool(crit(observed)), statistic_text=describe(stat, observed))
-    return finish(with_null(out, null, crit(null)), alpha)
+    bounded(out, min_share, ">" if strict else "≥")
+    return finish(with_null(out, null, crit(null), best=1.0), alpha)
 
 
 def location(levels: np.ndarray, values: np.ndarray, low: float, high: float, min_share: float, n_perm: int,
              rng: np.random.Generator, alpha: float, how: str = "min", shared: Sequence[int] = (),
-             what: str = "curves") -> Outcome:
+             what: str = "curves", strict: bool = False) -> Outcome:
     """Share of rows of ``values`` (..., level) whose minimum (``how='min'``), maximum (``'max'``) or largest
-    jump (``'jump'``) lies in [low, high] (level units); criterion: share ≥ ``min_share``. Null: each row
-    permuted along the levels (rows of the ``shared`` axes alike), B = ``n_perm``."""
+    jump (``'jump'``) lies in [low, high] (level units); criterion: share ≥ ``min_share`` (> with ``strict``: "more
+    than"). Null: each row permuted along the levels (rows of the ``shared`` axes alike), B = ``n_perm``."""
     def stat(v, draws=False):
         at = jump_at(levels, v) if how == "jump" else extremum_at(levels, v, lowest=how == "min")
         hold = (at >= low - 1e-9) & (at <= high + 1e-9)
@@ -215,26 +280,32 @@ def location(levels: np.ndarray, values: np.ndarray, low: float, high: float, mi
     null, _ = stat(permuted(values, n_perm, rng, shared=shared), draws=True)
     word = {"min": "minimum", "max": "maximum", "jump": "largest jump"}[how]
     found = np.asarray(at)[np.isfinite(at)]
-    out = Outcome(statistic=float(observed), criterion_met=bool(observed >= min_share - 1e-12),
+    relation = ">" if strict else "≥"
+    out = Outcome(statistic=float(observed), criterion_met=meets(observed, relation, min_share),
                   statistic_text=f"{word} in [{low:g}, {high:g}] for {100 * observed:.0f} % of {found.size} {what} "
                                  f"(at {_listing(found)})")
-    return finish(with_null(out, null, null >= min_share - 1e-12), alpha)
+    bounded(out, min_share, relation)
+    passed = null > min_share + 1e-12 if strict else null >= min_share - 1e-12
+    return finish(with_null(out, null, passed, best=1.0), alpha)
 
 
 def trend(levels: np.ndarray, values: np.ndarray, sign: int, min_rho: float, n_perm: int, rng: np.random.Generator,
           alpha: float, what: str = "curves") -> Outcome:
-    """Mean over rows of sign × Spearman ρ(values (..., level), levels); criterion ≥ ``min_rho``. Null: levels
-    permuted per row."""
-    rho = sign * spearman(levels, values)
+    """Mean over rows of the Spearman ρ(values (..., level), levels), raw (its own sign); criterion: ρ ≥ ``min_rho``
+    for a claimed rise (``sign`` +1), ρ ≤ −``min_rho`` for a claimed fall (−1). Null: levels permuted per row."""
+    rho = spearman(levels, values)
     observed = float(nanmean(rho))
     if not np.isfinite(observed):
         return not_assessed("fewer than 3 finite levels per curve for a rank correlation")
-    null_rho = sign * spearman(levels, permuted(values, n_perm, rng))
-    null = nanmean(null_rho.reshape(n_perm, -1), axis=1)
-    direction = "increasing" if sign > 0 else "decreasing"
-    out = Outcome(statistic=observed, criterion_met=bool(observed >= min_rho),
-                  statistic_text=f"mean Spearman ρ ({direction}) {observed:.2f} over {np.isfinite(rho).sum()} {what}")
-    return finish(with_null(out, null, null >= min_rho), alpha)
+    null = nanmean(spearman(levels, permuted(values, n_perm, rng)).reshape(n_perm, -1), axis=1)
+    bound, relation = sign * min_rho, "≥" if sign > 0 else "≤"
+    claimed = "rise" if sign > 0 else "fall"
+    direction = "as claimed" if sign * observed > 0 else ("none" if observed == 0 else "opposite")
+    out = Outcome(statistic=observed, criterion_met=meets(observed, relation, bound),
+                  statistic_text=f"mean Spearman ρ {observed:+.2f} over {np.isfinite(rho).sum()} {what} (claimed: a "
+                                 f"{claimed}, ρ {relation} {bound:+.2f}; direction: {direction})")
+    bounded(out, bound, relation)
+    return finish(with_null(out, null, sign * null >= min_rho, lower_is_extreme=sign < 0, best=float(sign)), alpha)
 
 
 def insensitivity(values: np.ndarray, bound: float, n_perm: int, rng: np.random.Generator, alpha: float,
@@ -251,6 +322,7 @@ def insensitivity(values: np.ndarray, bound: float, n_perm: int, rng: np.random.
     out = Outcome(statistic=observed, criterion_met=bool(observed <= bound), absence=True,
                   statistic_text=f"mean coefficient of variation over the levels {observed:.3f} "
                                  f"({np.isfinite(cv).sum()} {what})")
+    bounded(out, bound, "≤")
     replicated = (np.isfinite(v).sum(-1) >= 2).all(-1)
     if replicated.any():
         rows = v[replicated]
@@ -262,8 +334,12 @@ def insensitivity(values: np.ndarray, bound: float, n_perm: int, rng: np.random.
         with_null(rep, null, null <= bound)
         out.p_value, out.n_null, out.chance_pass = rep.p_value, rep.n_null, rep.chance_pass
         out.null_mean, out.null_low, out.null_high = rep.null_mean, rep.null_low, rep.null_high
-        out.null_met = rep.null_met
+        out.null_met, out.null_degenerate = rep.null_met, rep.null_degenerate
         out.extra["replicated_rows"] = int(replicated.sum())
+        if not replicated.all():  # the null covers only these rows: say which statistic it is compared with
+            out.extra["null_statistic"] = obs_rep
+            out.statistic_text += (f"; over the {int(replicated.sum())} {what} with several windows per level (what "
+                                   f"the null permutes and p compares) {obs_rep:.3f}")
     else:
         out.chance_text = "deterministic curves with one window per level: no sampling chance; tolerance only"
     return finish(out, alpha, bound)
@@ -283,6 +359,7 @@ def constancy(values: np.ndarray, target: float, tol: float, alpha: float, n_boo
                   statistic_text=f"largest |mean − {target:g}| = {observed:.3g} over {np.isfinite(dev).sum()} {what}; "
                                  f"means {np.nanmin(means):.3g}–{np.nanmax(means):.3g}",
                   chance_text="a level statement: permuting the clearances leaves it unchanged, no chance level")
+    bounded(out, tol, "≤")
     nw = np.isfinite(v).sum(-1)
     if n_boot and rng is not None and (nw >= 2).all():
         draws = np.empty(n_boot)
@@ -311,6 +388,7 @@ def periodicity(spread: np.ndarray, peak_to_peak: np.ndarray, random_spread: np.
                   statistic_text=f"largest Poincaré spread / peak-to-peak {observed:.3f} over "
                                  f"{int(np.isfinite(ratio).sum())} {what} "
                                  f"({_listing(ratio, '.3f')})")
+    bounded(out, bound, "≤")
     return finish(with_null(out, null, null <= bound, lower_is_extreme=True), alpha)
 
 
@@ -322,30 +400,37 @@ def ratio_below(a: np.ndarray, b: np.ndarray, bound: float, alpha: float, null: 
     if not np.isfinite(observed):
         return not_assessed(f"{text} undefined")
     out = Outcome(statistic=observed, criterion_met=bool(observed <= bound), statistic_text=f"{text} {observed:.3g}")
+    bounded(out, bound, "≤")
     if null is not None:
         with_null(out, null, passed if passed is not None else null <= bound, lower_is_extreme=True)
     return finish(out, alpha)
 
 
 def exact_chance(met: bool, chance: float, statistic: float, text: str, alpha: float, what: str,
-                 p_value: float | None = None) -> Outcome:
+                 p_value: float | None = None, best_chance: float | None = None, bound: float = np.nan,
+                 relation: str = "") -> Outcome:
     """A criterion whose chance is known exactly (e.g. 1/6 for two named cases being the two smallest of four): the
     chance of meeting it, and p = the exact chance of a result at least as extreme as the observed (``p_value``;
-    by default the chance itself, right where meeting the criterion is the most extreme result)."""
+    by default the chance itself, right where meeting the criterion is the most extreme result); ``best_chance``: that
+    of the most extreme possible result (by default ``chance`` when meeting the criterion is that result, i.e. without
+    a graded ``p_value``; unknown otherwise); ``bound``, ``relation``: the statistic's bound."""
     p = chance if p_value is None else float(p_value)
     out = Outcome(statistic=float(statistic), criterion_met=bool(met), statistic_text=text, chance_pass=chance,
                   p_value=p if met else 1.0, null_mean=chance, n_null=0,
+                  best_chance=float(best_chance if best_chance is not None else chance if p_value is None else np.nan),
                   chance_text=f"exact: {what} by chance with probability {chance:.3g}")
+    if relation:
+        bounded(out, bound, relation)
     return finish(out, alpha)
 
 
 def printed_check(value: float, stated: float, tol: float, text: str, alpha: float, relation: str = "≈") -> Outcome:
     """The study's printed numbers against its own text: ``value`` (computed from its tables) against ``stated``
     within ``tol``; relation '≈' (|value − stated| ≤ tol), '>' (value > stated − tol), '≥', '<'."""
-    ok = {"≈": abs(value - stated) <= tol + 1e-12, ">": value > stated - tol, "≥": value >= stated - tol - 1e-12,
-          "<": value < stated + tol}[relation]
-    out = Outcome(statistic=float(value), criterion_met=bool(ok), statistic_text=text,
+    bound = {"≈": stated, ">": stated - tol, "≥": stated - tol, "<": stated + tol}[relation]
+    out = Outcome(statistic=float(value), criterion_met=meets(value, relation, bound, tol), statistic_text=text,
                   chance_text="arithmetic on the printed tables: no chance level")
+    bounded(out, bound, relation, tol if relation == "≈" else np.nan)
     return finish(out, alpha)
 
 

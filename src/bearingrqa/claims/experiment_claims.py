@@ -11,6 +11,7 @@ from bearingrqa.claims.criteria import Outcome, not_assessed
 from bearingrqa.claims.model_response import _step_in
 from bearingrqa.claims.printed import _in_range
 from bearingrqa.claims.registry import (
+    BEYOND,
     EXP_OUT,
     MODEL_OUT,
     SENS_OUT,
@@ -19,11 +20,11 @@ from bearingrqa.claims.registry import (
     ClaimData,
     _cube,
     _entry,
-    _speed_words,
     from_entry,
 )
 from bearingrqa.claims.settings import ClaimSettings
 
+SENSITIVITY_GROUP = "the headline sensitivity table and its fits (fit (b), mounted clearance)"
 chapter = Chapter("§7.3 and §7.4.3 the experiment")
 claim = chapter.claim
 
@@ -47,7 +48,8 @@ NO_TEMPERATURES = "needs ring temperatures (thermistor voltages v_ir, v_or; t_in
 
 @claim("E1", "7.3.2", "The ring temperatures rise with the speed.", "experiment", "trend",
        "mean over (bearing, clearance) of Spearman ρ of the mean ring temperature against speed at least {min_rho}",
-       TEMPERATURE_OUT, figure="fig7_16_")
+       TEMPERATURE_OUT, figure="fig7_16_",
+       reads=("t_inner_c", "t_outer_c"))
 def _e1(d: ClaimData, s: ClaimSettings) -> Outcome:
     got = _temperatures(d, "ric_um", "speed_hz")
     if got is None:
@@ -60,7 +62,8 @@ def _e1(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("E2", "7.3.2", "The smaller the clearance, the higher the mean temperature.", "experiment", "trend",
        "mean over (bearing, speed) of Spearman ρ of the mean ring temperature against the nominal clearance at "
-       "most −{min_rho}", TEMPERATURE_OUT, figure="fig7_16_")
+       "most −{min_rho}", TEMPERATURE_OUT, figure="fig7_16_",
+       reads=("t_inner_c", "t_outer_c"))
 def _e2(d: ClaimData, s: ClaimSettings) -> Outcome:
     got = _temperatures(d, "speed_hz", "ric_um")
     if got is None:
@@ -73,7 +76,8 @@ def _e2(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("E3", "7.3.2", "The largest ring temperature difference is at the middle clearances.", "experiment",
        "location", "at every speed the bearing-mean ΔT peaks at neither the smallest nor the largest clearance",
-       EXP_OUT, page="experiment", figure="fig7_16_")
+       EXP_OUT, page="experiment", figure="fig7_16_",
+       reads=("delta_t_c",))
 def _e3(d: ClaimData, s: ClaimSettings) -> Outcome:
     return from_entry(_entry(d, "experiment", "experiment_delta_t"), s)
 
@@ -81,6 +85,7 @@ def _e3(d: ClaimData, s: ClaimSettings) -> Outcome:
 @claim("E4", "7.3.2", "That temperature anomaly coincides with the model's bifurcation near 30 µm.", "experiment",
        "location", "the bearing-mean ΔT peaks within {near_low:g}–{near_high:g} µm at more than {majority} of the "
        "speeds, and the model's step (M4) holds", EXP_OUT + MODEL_OUT, page="summary", figure="fig7_16_",
+       reads=("delta_t_c",), group="the fitted step of the Poincaré spread (M4)",
        needs=("model",))
 def _e4(d: ClaimData, s: ClaimSettings) -> Outcome:
     c = _cube(d, "delta_t_c")
@@ -102,9 +107,12 @@ def _e4(d: ClaimData, s: ClaimSettings) -> Outcome:
     met = bool(frac > s.majority) and bool(model.criterion_met)
     text = (f"ΔT peak at {K._listing(at)} µm ({100 * frac:.0f} % of {n} speeds in range); model step: "
             f"{model.statistic_text}")
-    return K.exact_chance(met, float(stats.binom.sf(k_need - 1, n, q)), frac, text, s.alpha,
-                          "the peaks of random clearance orders in range at most speeds (binomial)",
-                          p_value=float(stats.binom.sf(k_obs - 1, n, q)))
+    out = K.exact_chance(met, float(stats.binom.sf(k_need - 1, n, q)), frac, text, s.alpha,
+                         "the peaks of random clearance orders in range at most speeds (binomial)",
+                         p_value=float(stats.binom.sf(k_obs - 1, n, q)), best_chance=float(q ** n),
+                         bound=s.majority, relation=">")
+    out.extra["other_parts_met"] = bool(model.criterion_met)
+    return out
 
 
 @claim("E5", "7.3.1", "The normalised series differ only in amplitude and in how their peaks are distributed.",
@@ -133,11 +141,15 @@ def _e7(d: ClaimData, s: ClaimSettings) -> Outcome:
     out = from_entry(e, s, met=met, text=f"m = 3 in {e['observed']:.0f} %, τ in 7–10 in {e['share_tau_pct']:.0f} % "
                                          f"of {e['n_recordings']} recordings")
     out.chance_text = "an estimate of the embedding, not an association: no chance level"
-    return out
+    if out.interval is not None:
+        out.interval_what = f"{out.interval_what or '95 % interval'} (% of the recordings with m = 3)"
+    out.statistic = float(min(e["observed"], e["share_tau_pct"]))
+    return K.bounded(out, 80.0, "≥")
 
 
 @claim("E8r", "7.3.2", "This run's clearance reduction at 25 and 32 µm is about 2–3.5 µm.", "experiment",
-       "constancy", "every bearing-mean ΔRIC at 25 and 32 µm within 2–3.5 µm ± {about_um:g}", EXP_OUT)
+       "constancy", "every bearing-mean ΔRIC at 25 and 32 µm within 2–3.5 µm ± {about_um:g}", EXP_OUT,
+       reads=("delta_ric_um",))
 def _e8r(d: ClaimData, s: ClaimSettings) -> Outcome:
     c = _cube(d, "delta_ric_um")
     if c is None or not np.isfinite(c["delta_ric_um"].values).any():
@@ -154,14 +166,16 @@ def _e8r(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("E9", "7.4.3", "The mean sensitivity of the quantifiers is 73.3 % (Table 7.10).", "experiment", "location",
        "the headline table's overall mean (fit (b), mounted clearance) within ± {mean_tol_pp:g} percentage points "
-       "of 73.3 %", SENS_OUT, page="sensitivity", figure="robustness_sensitivity_null")
+       "of 73.3 %", SENS_OUT, page="sensitivity", figure="robustness_sensitivity_null",
+       group=SENSITIVITY_GROUP)
 def _e9(d: ClaimData, s: ClaimSettings) -> Outcome:
-    return from_entry(_entry(d, "sensitivity", "sensitivity_mean"), s)
+    return K.bounded(from_entry(_entry(d, "sensitivity", "sensitivity_mean"), s), 73.3, "≈", s.mean_tol_pp)
 
 
 @claim("E10r", "7.4.3", "This run's sensitivity by speed is near the study's 73.5 % at every speed.", "experiment",
        "location", "every speed's mean sensitivity (headline table) within ± {mean_tol_pp:g} percentage points of "
-       "73.5 %; p: the largest per-speed permutation p", SENS_OUT, figure="robustness_sensitivity_null")
+       "73.5 %; p: the largest per-speed permutation p", SENS_OUT, figure="robustness_sensitivity_null",
+       group=SENSITIVITY_GROUP, standing=BEYOND)
 def _e10r(d: ClaimData, s: ClaimSettings) -> Outcome:
     sig = d.significance
     if sig is None or sig.attrs.get("status", "ok") != "ok":
@@ -171,10 +185,12 @@ def _e10r(d: ClaimData, s: ClaimSettings) -> Outcome:
     obs = sel["observed_pct"].sel(column=cols).values
     p = sel["p_permutation"].sel(column=cols).values
     met = bool(np.all(np.abs(obs - 73.5) <= s.mean_tol_pp))
-    out = Outcome(statistic=float(np.nanmean(obs)), criterion_met=met, p_value=float(np.nanmax(p)),
+    out = Outcome(statistic=float(np.nanmax(np.abs(obs - 73.5))), criterion_met=met, p_value=float(np.nanmax(p)),
+                  bound=s.mean_tol_pp, relation="≤",
                   null_mean=float(np.nanmean(sel["null_mean_pct"].sel(column=cols).values)),
                   n_null=int(sig.attrs.get("permutations", 0)),
-                  statistic_text=f"per-speed mean sensitivity {K._listing(obs, '.1f')} %",
+                  statistic_text=f"per-speed mean sensitivity {K._listing(obs, '.1f')} %: at most "
+                                 f"{np.nanmax(np.abs(obs - 73.5)):.1f} pp from 73.5 %",
                   chance_text="permutation null per speed, mean "
                               f"{np.nanmean(sel['null_mean_pct'].sel(column=cols)):.1f} %")
     return K.finish(out, s.alpha)
@@ -182,7 +198,8 @@ def _e10r(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("E11", "7.4.3", "ENTR, TT and RPDE are the most accurate quantifiers.", "experiment", "location",
        "ENTR, TT and RPDE all among the three highest mean sensitivities (ties included), at most five in that "
-       "group", SENS_OUT, page="sensitivity", figure="fig7_39_")
+       "group", SENS_OUT, page="sensitivity", figure="fig7_39_",
+       group=SENSITIVITY_GROUP)
 def _e11(d: ClaimData, s: ClaimSettings) -> Outcome:
     return from_entry(_entry(d, "sensitivity", "sensitivity_top3"), s)
 
@@ -228,14 +245,16 @@ def _vertex_claim(d: ClaimData, s: ClaimSettings, cid: str, parts) -> Outcome:
     out = Outcome(statistic=stat, criterion_met=bool((obs > s.majority).all()),
                   statistic_text="; ".join(f"{q} vertex in {lo:g}–{hi:g} µm for {100 * o:.0f} % of fits"
                                            for (q, lo, hi, _), o in zip(parts, obs, strict=True)))
-    return K.finish(K.with_null(out, null.min(-1), met_null), s.alpha)
+    K.bounded(out, s.majority, ">")
+    return K.finish(K.with_null(out, null.min(-1), met_null, best=1.0), s.alpha)
 
 
 @claim("E12", "7.4.3", "ENTR has minima at about 30 µm and TT minima in the normal class (the study shows bearing 1).",
        "experiment", "location",
        "fit (b) on the mounted clearance: ENTR's upward vertex within {near_low:g}–{near_high:g} µm and TT's in CN "
        "({cn_low:g}–{cn_high:g} µm), each for more than {majority} of the (bearing, speed) fits", EXP_OUT + SENS_OUT,
-       figure="fig7_40_")
+       figure="fig7_40_",
+       group=SENSITIVITY_GROUP)
 def _e12(d: ClaimData, s: ClaimSettings) -> Outcome:
     lo, hi = s.normal_um
     return _vertex_claim(d, s, "E12", [("ENTR", STUDY_BREAK_UM - s.near_um, STUDY_BREAK_UM + s.near_um, True),
@@ -244,40 +263,40 @@ def _e12(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("E13", "7.4.3", "RPDE's minima lie mostly in 27–32 µm.", "experiment", "location",
        "fit (b) on the mounted clearance: RPDE's upward vertex within 27–32 µm for more than {majority} of the "
-       "(bearing, speed) fits", EXP_OUT + SENS_OUT, figure="fig7_43_")
+       "(bearing, speed) fits", EXP_OUT + SENS_OUT, figure="fig7_43_",
+       group=SENSITIVITY_GROUP)
 def _e13(d: ClaimData, s: ClaimSettings) -> Outcome:
     return _vertex_claim(d, s, "E13", [("RPDE", 27.0, 32.0, True)])
 
 
-@claim("E14", "7.4.3", "The fit error is smallest in the normal class.", "experiment", "comparison",
-       "quadratic fit over all clearances per (bearing, speed, quantifier): the mean absolute residual at the CN "
-       "clearances below that at the others, for more than {majority} of the fits", EXP_OUT, figure="fig7_39_")
+@claim("E14", "7.4.3", "The error range of the quantifiers is smallest in the normal class.", "experiment",
+       "location", "per (bearing, speed, quantifier): the clearance with the smallest ± std of the window values (the "
+       "error bars of Figs 7.39–7.43, line 1452) lies in CN ({cn_low:g}–{cn_high:g} µm); for more than {majority} "
+       "of them; null: the clearances permuted per (bearing, speed), one order for all its quantifiers", EXP_OUT,
+       figure="fig7_39_")
 def _e14(d: ClaimData, s: ClaimSettings) -> Outcome:
     c = d.experiment
-    if c is None or c.sizes.get("ric", 0) < 4:
-        return not_assessed("needs the experiment cube with ≥ 4 clearances")
-    from bearingrqa.sensitivity import TABLE_QUANTIFIERS, quadratic_fits, window_statistics
+    if c is None or c.sizes.get("ric", 0) < 3:
+        return not_assessed("needs the experiment cube with ≥ 3 clearances")
+    from bearingrqa.sensitivity import TABLE_QUANTIFIERS, window_statistics
 
     c = c.sortby("ric")
     quants = [q for q in TABLE_QUANTIFIERS if q in c]
-    y = window_statistics(c, quants)["mean"].transpose("bearing", "speed", "quantifier", "ric").values
-    rics = c["ric"].values.astype(float)
+    sd = window_statistics(c, quants)["std"].transpose("bearing", "speed", "quantifier", "ric").values
     lo, hi = s.normal_um
-    cn = (rics >= lo) & (rics <= hi)
-    if not cn.any() or cn.all():
-        return not_assessed("needs clearances inside and outside the normal class")
+    return K.location(c["ric"].values.astype(float), sd, lo, hi, s.majority, s.permutations, s.rng("E14"), s.alpha,
+                      shared=(2,), what="(bearing, speed, quantifier) error ranges", strict=True)
 
-    def smaller(yy):
-        coef = quadratic_fits(rics, yy)
-        fit = coef[..., 0, None] + coef[..., 1, None] * rics + coef[..., 2, None] * rics**2
-        res = np.abs(yy - fit)
-        inner, outer = K.nanmean(res[..., cn], axis=-1), K.nanmean(res[..., ~cn], axis=-1)
-        ok = np.isfinite(coef[..., 2]) & np.isfinite(inner) & np.isfinite(outer)
-        return np.where(ok, (inner < outer).astype(float), np.nan)
 
-    return K.curve_share(y, smaller, lambda x: x == 1, s.majority, s.permutations, s.rng("E14"), s.alpha,
-                         lambda st, sh: f"CN residual smaller in {_speed_words(st, sh, 'fits')}", shared=(2,),
-                         strict=True)
+def rms_minimum(d: ClaimData, s: ClaimSettings, cid: str, low: float, high: float) -> Outcome:
+    """Per (bearing, speed): the clearance of the smallest raw RMS acceleration in [low, high] µm, for more than
+    ``majority`` of them (the experiment's half of S6 and S7)."""
+    got = _rms_table(d)
+    if got is None:
+        return not_assessed("needs the monitoring features (raw RMS per recording)")
+    v, rics = got
+    return K.location(rics, v, low, high, s.majority, s.permutations, s.rng(cid), s.alpha,
+                      what="(bearing, speed) series", strict=True)
 
 
 def _rms_table(d: ClaimData) -> tuple[np.ndarray, np.ndarray] | None:
@@ -290,16 +309,16 @@ def _rms_table(d: ClaimData) -> tuple[np.ndarray, np.ndarray] | None:
     return t.to_numpy(float), t.columns.to_numpy(float)
 
 
-@claim("E15", "7.4.3", "The normal clearance class is the optimal working range (the least vibration).",
+@claim("E15", "7.4.3", "The sensitivity identifies the normal clearance class as the optimal working range.",
        "experiment", "location",
-       "per (bearing, speed): the clearance of the smallest raw RMS acceleration lies in CN ({cn_low:g}–"
-       "{cn_high:g} µm); for more than {majority} of them", ("results/monitoring/features.csv",),
-       figure="monitoring_amplitude")
+       "the headline table's overall mean sensitivity (the share of fits whose minimum lies in CN, line 1406) above "
+       "what chance gives: above its permutation null's mean, with p < α", SENS_OUT, page="sensitivity",
+       figure="robustness_sensitivity_null", group=SENSITIVITY_GROUP)
 def _e15(d: ClaimData, s: ClaimSettings) -> Outcome:
-    got = _rms_table(d)
-    if got is None:
-        return not_assessed("needs the monitoring features (raw RMS per recording)")
-    v, rics = got
-    lo, hi = s.normal_um
-    return K.location(rics, v, lo, hi, s.majority + 1e-9, s.permutations, s.rng("E15"), s.alpha,
-                      what="(bearing, speed) series")
+    e = _entry(d, "sensitivity", "sensitivity_mean")
+    if e is None or e.get("status", "ok") != "ok" or e.get("null_mean") is None:
+        return from_entry(e, s)
+    out = from_entry(e, s, met=float(e["observed"]) > float(e["null_mean"]),
+                     text=f"overall mean sensitivity {float(e['observed']):.1f} % against its null mean "
+                          f"{float(e['null_mean']):.1f} %")
+    return K.bounded(out, float(e["null_mean"]), ">")

@@ -48,15 +48,16 @@ def _m1(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("M2", "7.2", "For C2 and CN clearances, up to about 30 µm, the response has small amplitudes.",
        "model", "comparison",
-       "per speed: median Poincaré spread of ÿ over RIC ≥ 30 µm at least twice the median over 5 ≤ RIC < 30 µm; "
+       "per speed: median Poincaré spread of ÿ over RIC ≥ 30 µm at least {quiet_ratio} × the median over 5 ≤ RIC < "
+       "30 µm; "
        "at more than {majority} of the speeds", MODEL_OUT, figure="fig7_04_", needs=("model",))
 def _m2(d: ClaimData, s: ClaimSettings) -> Outcome:
     ev = d.model
     rics = _rics(ev)
     keep = rics >= 5.0
     return K.curve_share(ev["spread_ay"].values[:, keep], lambda v: quiet_band_ratio(rics[keep], v),
-                         lambda r: r >= 2.0, s.majority, s.permutations, s.rng("M2"), s.alpha,
-                         lambda st, sh: f"ratio above/below 30 µm {K._listing(st, '.2f')}: ≥ 2 at "
+                         lambda r: r >= s.quiet_ratio, s.majority, s.permutations, s.rng("M2"), s.alpha,
+                         lambda st, sh: f"ratio above/below 30 µm {K._listing(st, '.2f')}: ≥ {s.quiet_ratio:g} at "
                          f"{_speed_words(st, sh)}",
                          strict=True)
 
@@ -79,7 +80,7 @@ def _m3(d: ClaimData, s: ClaimSettings) -> Outcome:
 @claim("M4", "7.2", "The response changes qualitatively (a bifurcation) at about 30 µm.", "model", "location",
        "per speed: a least-squares single step fitted to the Poincaré spread of ÿ over RIC ≥ 5 µm lies within "
        "{near_low:g}–{near_high:g} µm; at more than {majority} of the speeds", MODEL_OUT,
-       figure="fig7_04_", needs=("model",))
+       figure="fig7_04_", needs=("model",), group="the fitted step of the Poincaré spread (M4)")
 def _m4(d: ClaimData, s: ClaimSettings) -> Outcome:
     return _step_in(d, s, "M4", STUDY_BREAK_UM - s.near_um, STUDY_BREAK_UM + s.near_um)
 
@@ -154,4 +155,4 @@ def _m8(d: ClaimData, s: ClaimSettings) -> Outcome:
     met = bool(max(rms[0], rms[2]) < min(rms[1], rms[3]))
     return K.exact_chance(met, 1 / 6, float(max(rms[0], rms[2]) / min(rms[1], rms[3])),
                           f"RMS of ÿ {K._listing(rms, '.3g')} m/s² at {words}; max(5.5, 30)/min(16, 48) judged",
-                          s.alpha, "two named cases are the two smallest of four")
+                          s.alpha, "two named cases are the two smallest of four", bound=1.0, relation="<")

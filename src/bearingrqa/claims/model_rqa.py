@@ -23,7 +23,9 @@ from bearingrqa.claims.registry import (
     _windows,
 )
 from bearingrqa.claims.settings import ClaimSettings
-from bearingrqa.robustness import step_location
+
+#: The study's bifurcation points (µm): 5.5 and 30 µm (line 1352) and the slight discontinuity at 16 µm (§7.2).
+BIFURCATION_POINTS_UM = (5.5, 16.0, 30.0)
 
 chapter = Chapter("§7.4.1–7.4.2 the model's RQA")
 claim = chapter.claim
@@ -84,7 +86,8 @@ def _fluctuates(d: ClaimData, s: ClaimSettings, cid: str, quants, split_um: floa
 
 @claim("R2b", "7.4.2", "DET is insensitive to the speed.", "model", "insensitivity",
        "mean over the clearances of the coefficient of variation of DET's window means across the speeds ≤ "
-       "{cv_bound}, and not beyond its permutation null (windows permuted across speeds)", MODEL_RQA_OUT,
+       "{cv_bound}; a permutation null (windows permuted across speeds) only where every speed has several windows, "
+       "otherwise the tolerance alone (deterministic one-window curves)", MODEL_RQA_OUT,
        figure="fig7_21_", needs=("model RQA",))
 def _r2b(d: ClaimData, s: ClaimSettings) -> Outcome:
     return _insensitive(d, s, "R2b", "DET", over="speed")
@@ -105,22 +108,21 @@ def _insensitive(d: ClaimData, s: ClaimSettings, cid: str, q: str, over: str, ma
 
 @claim("R3", "7.4.2", "L responds to the clearance, with minima at about 30 µm.", "model", "location",
        "per speed: the minimum of L's window mean over RIC ≥ 10 µm lies within {near_low:g}–{near_high:g} µm; at "
-       "least {majority} of the speeds", MODEL_RQA_OUT, figure="fig7_22_", needs=("model RQA",))
+       "more than {majority} of the speeds", MODEL_RQA_OUT, figure="fig7_22_", needs=("model RQA",))
 def _r3(d: ClaimData, s: ClaimSettings) -> Outcome:
     return _minimum_near(d, s, "R3", ("L",), STUDY_BREAK_UM - s.near_um, STUDY_BREAK_UM + s.near_um)
 
 
 def _minimum_near(d: ClaimData, s: ClaimSettings, cid: str, quants, low: float, high: float, start_um: float = 10.0,
-                  how: str = "min", stop_um: float = np.inf, strict: bool = False) -> Outcome:
+                  how: str = "min", stop_um: float = np.inf) -> Outcome:
     ev = d.model
     rics = _rics(ev)
     keep = _range_mask(rics, start_um, stop_um)
     quants = [q for q in quants if q in ev["quantifier"].values]
     means = np.stack([_means(ev, q)[:, keep] for q in quants])
     what = "speeds" if len(quants) == 1 else "(quantifier, speed) pairs"
-    share = s.majority + 1e-9 if strict else s.majority  # "more than" / "at least" the share
-    return K.location(rics[keep], means, low, high, share, s.permutations, s.rng(cid), s.alpha, how=how,
-                      shared=(0,), what=what)
+    return K.location(rics[keep], means, low, high, s.majority, s.permutations, s.rng(cid), s.alpha, how=how,
+                      shared=(0,), what=what, strict=True)  # "at most speeds": more than the share
 
 
 @claim("R4", "7.4.2", "L_max is insensitive to the clearance.", "model", "insensitivity",
@@ -153,7 +155,7 @@ def _r5(d: ClaimData, s: ClaimSettings) -> Outcome:
     rank = int(list(cv.index).index("ENTR")) + 1
     top = ", ".join(f"{q} {v:.3f}" for q, v in cv.head(3).items())
     return K.exact_chance(rank == 1, 1 / cv.size, float(rank), f"ENTR ranks {rank} of {cv.size} (top: {top})",
-                          s.alpha, "a named quantifier ranks first")
+                          s.alpha, "a named quantifier ranks first", bound=1.0, relation="≤")
 
 
 @claim("R6", "7.4.2", "LAM approaches 1 as the speed rises.", "model", "trend",
@@ -169,7 +171,7 @@ def _r6(d: ClaimData, s: ClaimSettings) -> Outcome:
        "per speed: the minimum of TT's window mean over all clearances lies at RIC ≤ {small_ric_um:g} µm; at more "
        "than {majority} of the speeds", MODEL_RQA_OUT, figure="fig7_26_", needs=("model RQA",))
 def _r7(d: ClaimData, s: ClaimSettings) -> Outcome:
-    return _minimum_near(d, s, "R7", ("TT",), 0.0, s.small_ric_um, start_um=0.0, strict=True)
+    return _minimum_near(d, s, "R7", ("TT",), 0.0, s.small_ric_um, start_um=0.0)
 
 
 @claim("R8", "7.4.2", "V_max keeps a constant minimum from 16 to about 40 µm.", "model", "constancy",
@@ -198,7 +200,7 @@ def _r8(d: ClaimData, s: ClaimSettings) -> Outcome:
        "{small_ric_um:g} µm; at more than {majority} of the speeds", MODEL_RQA_OUT, figure="fig7_28_",
        needs=("model RQA",))
 def _r9(d: ClaimData, s: ClaimSettings) -> Outcome:
-    return _minimum_near(d, s, "R9", ("T1",), 0.0, s.small_ric_um, start_um=0.0, how="jump", strict=True)
+    return _minimum_near(d, s, "R9", ("T1",), 0.0, s.small_ric_um, start_um=0.0, how="jump")
 
 
 @claim("R10", "7.4.2", "T2 has minima at 16 and at 30 µm.", "model", "location",
@@ -223,7 +225,8 @@ def _r10(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 
 @claim("R11", "7.4.2", "RPDE is less sensitive to the clearance but separates the speeds.", "model", "comparison",
-       "RPDE's coefficient of variation over RIC below the median of the other quantifiers', and the speeds "
+       "RPDE's coefficient of variation over RIC below ENTR's (the study's 'less sensitive' is relative to the "
+       "entropy, line 1336), and the speeds "
        "explain at least half of the variance of RPDE's window means (SS between speeds / SS total ≥ 0.5, beyond "
        "its null: speeds permuted within each clearance)", MODEL_RQA_OUT, figure="fig7_30_", needs=("model RQA",))
 def _r11(d: ClaimData, s: ClaimSettings) -> Outcome:
@@ -231,7 +234,9 @@ def _r11(d: ClaimData, s: ClaimSettings) -> Outcome:
     if ev.sizes["speed"] < 2 or "RPDE" not in ev["quantifier"].values:
         return not_assessed("needs RPDE at ≥ 2 speeds")
     cv = _ric_variation(ev).dropna()
-    less = bool(cv["RPDE"] < cv.drop("RPDE").median())
+    if "ENTR" not in cv:
+        return not_assessed("needs ENTR beside RPDE")
+    less = bool(cv["RPDE"] < cv["ENTR"])
     m = _means(ev, "RPDE")  # speed, ric
 
     def separation(v):  # v (..., ric, speed): share of the variance between speeds
@@ -244,28 +249,32 @@ def _r11(d: ClaimData, s: ClaimSettings) -> Outcome:
     obs = float(separation(m.T))
     null = separation(K.permuted(m.T, s.permutations, s.rng("R11")))
     out = Outcome(statistic=obs, criterion_met=bool(less and obs >= 0.5),
-                  statistic_text=f"speed share of RPDE's variance {obs:.2f}; RPDE's RIC variation {cv['RPDE']:.3f} "
-                                 f"against the others' median {cv.drop('RPDE').median():.3f}")
-    return K.finish(K.with_null(out, null, less & (null >= 0.5)), s.alpha)
+                  statistic_text=f"speed share of RPDE's variance {obs:.2f} (≥ 0.5); RPDE's RIC variation "
+                                 f"{cv['RPDE']:.3f} against ENTR's {cv['ENTR']:.3f}: "
+                                 f"{'less' if less else 'not less (this part fails)'}")
+    out.extra["other_parts_met"] = less
+    K.bounded(out, 0.5, "≥")
+    return K.finish(K.with_null(out, null, less & (null >= 0.5), best=1.0), s.alpha)
 
 
 @claim("R12", "7.4.2", "CLS and TRANS have minima near the bifurcation points.", "model", "location",
-       "per (quantifier, speed): the minimum of the window mean over RIC ≥ 10 µm lies within ± {near_um:g} µm of "
-       "that speed's fitted step of the Poincaré spread (M4's statistic); at more than {majority} of the pairs",
+       "per (quantifier, speed): the minimum of the window mean over all clearances lies within ± {near_um:g} µm of "
+       "one of the study's bifurcation points, 5.5, 16 and 30 µm (line 1352); at more than {majority} of the pairs",
        MODEL_RQA_OUT, figure="fig7_31_", needs=("model RQA",))
 def _r12(d: ClaimData, s: ClaimSettings) -> Outcome:
     ev = d.model
     rics = _rics(ev)
-    keep = rics >= 10.0
-    step = step_location(rics[rics >= 5.0], ev["spread_ay"].values[:, rics >= 5.0])  # speed
-    means = np.stack([_means(ev, q)[:, keep] for q in ("CLS", "TRANS") if q in ev["quantifier"].values])
+    points = np.array(BIFURCATION_POINTS_UM)
+    means = np.stack([_means(ev, q) for q in ("CLS", "TRANS") if q in ev["quantifier"].values])
 
     def off(v):
-        return np.abs(K.extremum_at(rics[keep], v) - step)
+        at = K.extremum_at(rics, v)
+        return np.min(np.abs(at[..., None] - points), axis=-1)
 
     return K.curve_share(means, off, lambda x: x <= s.near_um, s.majority, s.permutations, s.rng("R12"), s.alpha,
-                         lambda st, sh: f"distance to the step {K._listing(st, '.1f')} µm: within ± {s.near_um:g} "
-                         f"for {_speed_words(st, sh, 'pairs')}", shared=(0,), strict=True)
+                         lambda st, sh: f"distance of the minimum to the nearest of 5.5, 16, 30 µm "
+                         f"{K._listing(st, '.1f')} µm: within ± {s.near_um:g} for {_speed_words(st, sh, 'pairs')}",
+                         shared=(0,), strict=True)
 
 
 @claim("R13", "7.4.2", "The quantifiers fluctuate at clearances of 0–12 µm.", "model", "comparison",
@@ -290,7 +299,7 @@ def _flat_share(d: ClaimData, s: ClaimSettings, low: float, high: float, what: s
                   statistic_text=f"{100 * got:.0f} % of {flat.size} quantifiers with variation ≤ {s.cv_bound:g} over "
                                  f"{what} ({', '.join(names) or 'none'})",
                   chance_text="deterministic model curves: no sampling chance; tolerance only")
-    return K.finish(out, s.alpha)
+    return K.finish(K.bounded(out, s.most, "≥"), s.alpha)
 
 
 @claim("R14", "7.4.2", "Up to 30 µm (beyond the fluctuating 0–12 µm) nearly all quantifiers are about constant.",
@@ -324,7 +333,7 @@ def _r16(d: ClaimData, s: ClaimSettings) -> Outcome:
                   statistic_text=f"{100 * got:.0f} % of {cv.size} quantifiers above {s.cv_bound:g} "
                                  f"({', '.join(f'{q} {v:.2f}' for q, v in cv.items())})",
                   chance_text="deterministic model curves: no sampling chance; tolerance only")
-    return K.finish(out, s.alpha)
+    return K.finish(K.bounded(out, s.majority, ">"), s.alpha)
 
 
 @claim("R17", "7.4.2", "Operation at large clearance is smooth.", "model", "insensitivity",

@@ -8,6 +8,7 @@ what it needs of the data (:data:`NEEDS`, checked once by the ledger) and the fu
 
 from __future__ import annotations
 
+import string
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -19,7 +20,8 @@ from bearingrqa.claims import criteria as K
 from bearingrqa.claims.criteria import Outcome, not_assessed
 from bearingrqa.claims.settings import ClaimSettings
 
-EVIDENCE = ("model", "virtual rig", "measured", "printed")
+STUDY, BEYOND = "study", "beyond the study"
+EVIDENCE = ("model", "virtual rig", "measured", "rig input", "printed")
 
 
 STUDY_BREAK_UM = 30.0
@@ -58,6 +60,20 @@ class Claim:
     page: str = ""
     figure: str = ""
     needs: tuple[str, ...] = ()  # keys of NEEDS, checked by the ledger
+    reads: tuple[str, ...] = ()  # the recorded quantities the statistic reads (their provenance decides circularity)
+    group: str = ""              # the statistic it shares with other claims ("" = its own)
+    standing: str = STUDY        # STUDY, or BEYOND: a statement the study does not make (counted apart)
+    reading: str = ""            # which reading of the study's sentence is judged, where it has several
+
+    @property
+    def finding(self) -> str:
+        """The independent finding it belongs to: its group, or itself."""
+        return self.group or self.id
+
+    def tolerances_used(self) -> tuple[str, ...]:
+        """The tolerances (ClaimSettings fields) its criterion text names."""
+        names = {field_name for _, field_name, _, _ in string.Formatter().parse(self.criterion) if field_name}
+        return tuple(sorted({PLACEHOLDER_TOLERANCE.get(n, n) for n in names}))
 
     @property
     def scope(self) -> str:
@@ -76,6 +92,9 @@ class Claim:
 
 
 SCOPES = ("model", "experiment", "cross")
+#: Placeholders of a criterion text that stand for a tolerance of another name.
+PLACEHOLDER_TOLERANCE = {"near_low": "near_um", "near_high": "near_um", "jump_low": "jump_tol_um",
+                         "jump_high": "jump_tol_um"}
 
 
 CROSS_CLAIMS = frozenset({"E4", "S3", "S4", "S5", "S6", "S7"})  # model and experiment together, or laws compared
@@ -134,7 +153,8 @@ class Chapter:
         self.claims: dict[str, Claim] = {}
 
     def claim(self, id: str, section: str, paraphrase: str, evidence: str, kind: str, criterion: str,
-              outputs: tuple[str, ...], page: str = "", figure: str = "", needs: tuple[str, ...] = ()):
+              outputs: tuple[str, ...], page: str = "", figure: str = "", needs: tuple[str, ...] = (),
+              reads: tuple[str, ...] = (), group: str = "", standing: str = STUDY, reading: str = ""):
         """Declare the decorated function as the evaluation of one claim; ``needs`` (keys of :data:`NEEDS`) are
         checked by the ledger before it is called, so the function may assume them."""
         unknown = set(needs) - set(NEEDS)
@@ -144,7 +164,7 @@ class Chapter:
         def wrap(fn):
             self.claims[id] = Claim(id, section, paraphrase, evidence, kind, criterion, outputs, fn,
                                     page or {"M": "model", "R": "model", "E": "experiment", "S": "summary"}[id[0]],
-                                    figure, tuple(needs))
+                                    figure, tuple(needs), tuple(reads), group, standing, reading)
             return fn
         return wrap
 

@@ -31,6 +31,7 @@ class ClaimSettings:
     closed_ratio: float = 0.05      # closed orbit: Poincaré spread ≤ this × peak-to-peak
     negligible_ratio: float = 0.1   # "negligible beside": RMS ratio ≤ this
     small_ratio: float = 0.2        # "a very small range": median spread ≤ this × the median above
+    quiet_ratio: float = 2.0        # "small amplitudes up to 30 µm": the spread above at least this × that below
     fluctuation_ratio: float = 2.0  # "fluctuates": variation at least this × the variation elsewhere
     small_ric_um: float = 12.0      # "small clearance / 0–12 µm": up to this
     slight_rel: float = 0.1         # "differ only slightly": median relative range ≤ this
@@ -44,14 +45,28 @@ class ClaimSettings:
     seed: int = 2309
     normal_um: tuple[float, float] = (22.0, 39.0)
     large_ric_um: float = 33.0      # C3/C4: from the lower end of C3
+    strict: tuple[tuple[str, float], ...] = ()   # the tolerances of the strict reading (config claims.strict)
+    lenient: tuple[tuple[str, float], ...] = ()  # the tolerances of the lenient reading (config claims.lenient)
 
     @classmethod
     def from_params(cls, params: dict[str, Any]) -> ClaimSettings:
         """From :func:`bearingrqa.claims.settings.claim_params` (what the claims rules pass)."""
-        known = set(cls.__dataclass_fields__) - {"alpha", "seed", "normal_um", "large_ric_um"}
-        values = {k: (int(v) if k == "permutations" else float(v)) for k, v in params["claims"].items() if k in known}
+        known = set(cls.__dataclass_fields__) - {"alpha", "seed", "normal_um", "large_ric_um", "strict", "lenient"}
+        sec = params["claims"]
+        values = {k: (int(v) if k == "permutations" else float(v)) for k, v in sec.items() if k in known}
+        readings = {name: tuple(sorted((k, float(v)) for k, v in (sec.get(name) or {}).items()))
+                    for name in ("strict", "lenient")}
         return cls(**values, alpha=float(params["alpha"]), seed=int(params["seed"]),
-                   normal_um=tuple(float(v) for v in params["normal_um"]), large_ric_um=float(params["large_um"]))
+                   normal_um=tuple(float(v) for v in params["normal_um"]), large_ric_um=float(params["large_um"]),
+                   **readings)
+
+    def tolerances(self) -> tuple[str, ...]:
+        """The tolerances the strict and lenient readings re-judge (the keys of either set)."""
+        return tuple(sorted({k for k, _ in (*self.strict, *self.lenient)}))
+
+    def reading(self, name: str) -> dict[str, float]:
+        """The tolerances of the ``strict`` or ``lenient`` reading."""
+        return dict(getattr(self, name))
 
     @classmethod
     def from_config(cls, config: dict[str, Any]) -> ClaimSettings:

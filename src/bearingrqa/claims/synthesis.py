@@ -8,9 +8,10 @@ import numpy as np
 
 from bearingrqa.claims import criteria as K
 from bearingrqa.claims.criteria import Outcome, not_assessed
-from bearingrqa.claims.experiment_claims import _e15, _rms_table
+from bearingrqa.claims.experiment_claims import SENSITIVITY_GROUP, rms_minimum
 from bearingrqa.claims.model_response import _step_in
 from bearingrqa.claims.registry import (
+    BEYOND,
     MODEL_OUT,
     MON_OUT,
     SENS_OUT,
@@ -21,6 +22,7 @@ from bearingrqa.claims.registry import (
 )
 from bearingrqa.claims.settings import ClaimSettings
 
+VIBRATION_GROUP = "the smallest vibration over clearance, model (RMS of ÿ) and experiment (raw RMS)"
 chapter = Chapter("§7.5 and chapter 8, the synthesis")
 claim = chapter.claim
 
@@ -34,7 +36,8 @@ def _run_means(d: ClaimData):
 
 @claim("S1r", "7.5", "In this run ENTR, TT and RPDE identify the optimal clearance with about 80 %.", "experiment",
        "location", "the mean sensitivity of each of ENTR, TT, RPDE (headline table) at least 80 − {about_pp:g} %; "
-       "p: the largest of their permutation p", SENS_OUT, figure="robustness_sensitivity_null")
+       "p: the largest of their permutation p", SENS_OUT, figure="robustness_sensitivity_null",
+       group=SENSITIVITY_GROUP)
 def _s1r(d: ClaimData, s: ClaimSettings) -> Outcome:
     sel = _run_means(d)
     if sel is None:
@@ -43,6 +46,7 @@ def _s1r(d: ClaimData, s: ClaimSettings) -> Outcome:
     obs = sel["observed_pct"].sel(quantifier_row=three).values
     p = sel["p_permutation"].sel(quantifier_row=three).values
     out = Outcome(statistic=float(obs.min()), criterion_met=bool((obs >= 80 - s.about_pp).all()),
+                  bound=80 - s.about_pp, relation="≥",
                   p_value=float(np.nanmax(p)), n_null=int(d.significance.attrs.get("permutations", 0)),
                   null_mean=float(sel["null_mean_pct"].sel(quantifier_row=three).mean()),
                   statistic_text=", ".join(f"{q} {v:.1f} %" for q, v in zip(three, obs, strict=True)),
@@ -53,7 +57,8 @@ def _s1r(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 @claim("S1br", "8.3.3", "In this run every quantifier exceeds 70 %.", "experiment", "location",
        "every quantifier's mean sensitivity (headline table) above 70 %; p: the largest permutation p", SENS_OUT,
-       figure="robustness_sensitivity_null")
+       figure="robustness_sensitivity_null",
+       group=SENSITIVITY_GROUP)
 def _s1br(d: ClaimData, s: ClaimSettings) -> Outcome:
     sel = _run_means(d)
     if sel is None:
@@ -66,12 +71,13 @@ def _s1br(d: ClaimData, s: ClaimSettings) -> Outcome:
                   null_mean=float(np.nanmean(sel["null_mean_pct"].values)),
                   statistic_text=f"quantifier means {np.nanmin(obs):.1f}–{np.nanmax(obs):.1f} %",
                   chance_text=f"permutation null mean {np.nanmean(sel['null_mean_pct'].values):.1f} %")
-    return K.finish(out, s.alpha)
+    return K.finish(K.bounded(out, 70.0, ">"), s.alpha)
 
 
 @claim("S2", "8.1", "The model's bifurcation points mark the optimal operation (in the normal class).", "model",
        "location", "per speed the fitted step of the Poincaré spread (M4's statistic) lies in CN ({cn_low:g}–"
-       "{cn_high:g} µm); at more than {majority} of the speeds", MODEL_OUT, figure="fig7_04_", needs=("model",))
+       "{cn_high:g} µm); at more than {majority} of the speeds", MODEL_OUT, figure="fig7_04_", needs=("model",),
+       group="the fitted step of the Poincaré spread (M4)")
 def _s2(d: ClaimData, s: ClaimSettings) -> Outcome:
     lo, hi = s.normal_um
     return _step_in(d, s, "S2", lo, hi)
@@ -116,8 +122,8 @@ def _model_minimum_near(d: ClaimData, s: ClaimSettings, cid: str, low: float, hi
     ev = d.model
     rics = _rics(ev)
     keep = rics >= 10.0
-    return K.location(rics[keep], ev["rms_ay"].values[:, keep], low, high, s.majority + 1e-9, s.permutations,
-                      s.rng(cid), s.alpha, what="speeds")
+    return K.location(rics[keep], ev["rms_ay"].values[:, keep], low, high, s.majority, s.permutations,
+                      s.rng(cid), s.alpha, what="speeds", strict=True)
 
 
 def _both(model: Outcome, exp: Outcome, s: ClaimSettings) -> Outcome:
@@ -130,6 +136,8 @@ def _both(model: Outcome, exp: Outcome, s: ClaimSettings) -> Outcome:
                   null_mean=float(np.nanmax([model.null_mean, exp.null_mean])),
                   statistic_text=f"model: {model.statistic_text}; experiment: {exp.statistic_text}",
                   chance_text=f"model: {model.chance_text}; experiment: {exp.chance_text}; p = the larger")
+    if model.relation == exp.relation and model.bound == exp.bound:  # both shares against one bound: the smaller
+        K.bounded(out, model.bound, model.relation)
     return K.finish(out, s.alpha)
 
 
@@ -137,26 +145,22 @@ def _both(model: Outcome, exp: Outcome, s: ClaimSettings) -> Outcome:
        "together.", "experiment", "location",
        "the model's smallest RMS of ÿ over RIC ≥ 10 µm lies in CN ({cn_low:g}–{cn_high:g} µm) at more than "
        "{majority} of the speeds, and the experiment's smallest raw RMS in CN for more than {majority} of the "
-       "(bearing, speed) series (E15)", MODEL_OUT + ("results/monitoring/features.csv",), needs=("model",))
+       "(bearing, speed) series", MODEL_OUT + ("results/monitoring/features.csv",), needs=("model",),
+       group=VIBRATION_GROUP)
 def _s6(d: ClaimData, s: ClaimSettings) -> Outcome:
     lo, hi = s.normal_um
-    return _both(_model_minimum_near(d, s, "S6", lo, hi), _e15(d, s), s)
+    return _both(_model_minimum_near(d, s, "S6", lo, hi), rms_minimum(d, s, "S6e", lo, hi), s)
 
 
 @claim("S7", "8.1", "The smallest vibration amplitude is at about 30 µm in both model and experiment.",
        "experiment", "location",
        "the model's smallest RMS of ÿ over RIC ≥ 10 µm within {near_low:g}–{near_high:g} µm at more than "
        "{majority} of the speeds, and the experiment's smallest raw RMS there for more than {majority} of the "
-       "(bearing, speed) series", MODEL_OUT + ("results/monitoring/features.csv",), needs=("model",))
+       "(bearing, speed) series", MODEL_OUT + ("results/monitoring/features.csv",), needs=("model",),
+       group=VIBRATION_GROUP)
 def _s7(d: ClaimData, s: ClaimSettings) -> Outcome:
     lo, hi = STUDY_BREAK_UM - s.near_um, STUDY_BREAK_UM + s.near_um
-    got = _rms_table(d)
-    if got is None:
-        exp = not_assessed("needs the monitoring features (raw RMS per recording)")
-    else:
-        v, rics = got
-        exp = K.location(rics, v, lo, hi, s.majority + 1e-9, s.permutations, s.rng("S7e"), s.alpha,
-                         what="(bearing, speed) series")
+    exp = rms_minimum(d, s, "S7e", lo, hi)
     return _both(_model_minimum_near(d, s, "S7", lo, hi), exp, s)
 
 
@@ -179,7 +183,8 @@ def _gain_row(d: ClaimData, a: str, b: str):
        "experiment", "comparison",
        f"pooled regression, leave one bearing out, ≥ {MIN_GROUPS} bearings: the gain of the RQA-only model over the "
        f"dummy (MAE difference) has its 95 % bootstrap interval above 0 and the RQA MAE is ≥ {100 * MIN_GAIN:.0f} % "
-       "below the dummy's", MON_OUT, page="monitoring", figure="monitoring_predicted_vs_true")
+       "below the dummy's", MON_OUT, page="monitoring", figure="monitoring_predicted_vs_true",
+       standing=BEYOND)
 def _s8(d: ClaimData, s: ClaimSettings) -> Outcome:
     r = _gain_row(d, "rqa", "dummy")
     if r is None or r["n_groups"] < MIN_GROUPS:
@@ -201,7 +206,8 @@ def _s8(d: ClaimData, s: ClaimSettings) -> Outcome:
        "experiment", "comparison",
        f"pooled regression, ≥ {MIN_GROUPS} bearings: the gain of RQA + classical over classical alone has its 95 % "
        "bootstrap interval above 0 (an interval on 0: indistinguishable from chance)", MON_OUT, page="monitoring",
-       figure="monitoring_predicted_vs_true")
+       figure="monitoring_predicted_vs_true",
+       standing=BEYOND)
 def _s9(d: ClaimData, s: ClaimSettings) -> Outcome:
     r = _gain_row(d, "both", "classical")
     if r is None or r["n_groups"] < MIN_GROUPS:

@@ -7,7 +7,8 @@ Modules: ``schema`` (column names, formats, the schema's CSV dialect, the error 
 one-pass scan), ``sources`` (where a recording's samples are: source, keys, the opened signal), ``openers`` and
 ``matlab_hdf5`` (the signal of a MATLAB, HDF5, NumPy, WAV or TDMS file), ``readers`` (recordings in any format,
 CSV of any dialect included, behind one function), ``design`` (the plan of recordings and their file names),
-``rig`` (virtual test rig, generated data), ``thermal`` (thermistor divider, operating clearance),
+``rig`` (virtual test rig, generated data),
+``provenance`` (where each quantity the rig writes comes from), ``thermal`` (thermistor divider, operating clearance),
 ``resampling`` (rate checks, block-wise and whole-series resamplers), ``signal`` (preprocessing chain),
 ``streaming`` (the same chain block by block), ``pipeline`` (recording → windows → RQA files),
 ``validation`` (schema checks and summary of a recording in one pass), ``batching`` (recordings packed
@@ -25,7 +26,9 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
     "openers": ("open_signal",),
     "readers": ("RecordingWarning", "csv_dialect", "read_recording", "recording_chunks", "scan_source", "source_info"),
     "design": ("PlannedRecording", "bearing_label", "plan", "recording_filename"),
-    "rig": ("draw_bearing", "generate_recording", "housing_transfer", "recording_csv_text", "write_recording_csv"),
+    "provenance": ("PROVENANCE", "REAL_DATA_NEEDED", "SOURCES"),
+    "rig": ("draw_bearing", "generate_recording", "housing_transfer",
+            "recording_csv_text", "write_recording_csv"),
     "thermal": (
         "RingTemperatureMeans", "Thermistor", "clearance_reduction_tables", "clearance_reduction_um",
         "operating_clearance", "ring_temperature_difference", "study_delta_t", "study_delta_t_at",

@@ -28,6 +28,7 @@ from bearingrqa.model import ModelParams, simulate
 DATA_SOURCE = "virtual-rig"
 
 
+
 @dataclass(frozen=True)
 class BearingDraw:
     """The per-bearing variation drawn once for each bearing."""

@@ -4,7 +4,8 @@ Modules: ``catalogue`` (figure stems and the recordings the figures show; no mat
 titles, saving), ``model`` (Figs 7.2–7.14), ``recurrence`` (recurrence-plot panels), ``experiment`` (Figs
 7.16–7.38, Table 4.1), ``sensitivity`` (Figs 7.39–7.43), ``robustness`` (findings against chance: null
 distributions, effect sizes, damping-law phase diagrams), ``monitoring`` (clearance monitoring: predicted vs true,
-confusion matrices, importance, amplitude), ``claims`` (the claims ledger across damping laws), ``specification``
+confusion matrices, importance, amplitude), ``claims`` (the claims at a glance, the claims across damping laws),
+``specification``
 (the specification curve of the headline sensitivity, issue 24).
 """
 
@@ -28,6 +29,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "amplitude_figure", "confusion_figure", "importance_figure", "not_assessed_figure", "predicted_vs_true_figure",
     ),
     "robustness": ("damping_phase_figure", "effect_size_figure", "sensitivity_null_figure",),
-    "claims": ("damping_laws_figure",),
+    "claims": ("claims_glance_figure", "damping_laws_figure"),
     "specification": ("specification_curve_figure",),
 })

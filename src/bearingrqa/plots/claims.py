@@ -1,6 +1,6 @@
-"""Figures of the claims ledger (issue 22): how many of the model-class claims hold at each damping law of the
-scan, the best law marked, with the max-over-laws null beside it. Save with
-:func:`bearingrqa.plots.style.save_figure`."""
+"""Figures of the claims ledger: the claims at a glance (issue 28: every claim's margin to its bound with its null
+band, coloured by verdict, fragile ones marked) and how many of the model-class claims hold at each damping law of
+the scan (issue 22). Save with :func:`bearingrqa.plots.style.save_figure`."""
 
 from __future__ import annotations
 
@@ -9,7 +9,60 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from bearingrqa.claims import VERDICT_COLOURS
 from bearingrqa.plots.style import figure_title, new_figure
+
+GLANCE_LIMIT = 3.0  # relative margins beyond ± this are drawn at the edge, with an arrow
+
+
+def normalised(value: float, bound: float, relation: str, tolerance: float = np.nan) -> float:
+    """A value of a claim's statistic as its relative margin to the bound (positive on the passing side)."""
+    if not (np.isfinite(value) and np.isfinite(bound)) or not relation:
+        return np.nan
+    if relation == "≈":
+        return (tolerance - abs(value - bound)) / tolerance if tolerance > 0 else np.nan
+    scale = abs(bound) if bound != 0 else 1.0
+    return (value - bound) / scale if relation in ("≥", ">") else (bound - value) / scale
+
+
+def claims_glance_figure(records: dict[str, dict[str, Any]], alpha: float = 0.05):
+    """Every claim with a bound: its relative margin (statistic − bound over |bound|, positive = the criterion
+    holds), the 95 % band of its null on the same scale (grey), coloured by verdict; a hollow marker is a fragile
+    verdict. Claims without a single bound are listed on the right with their verdict."""
+    rows = [r for r in records.values() if r.get("relation") and np.isfinite(_num(r.get("margin_rel")))]
+    others = [r for r in records.values() if r not in rows]
+    fig, ax = new_figure(1, 1, figsize=(9.0, 0.22 * max(len(rows), 12) + 1.6))
+    for y, r in enumerate(reversed(rows)):
+        lo = normalised(_num(r.get("null_low")), _num(r["bound"]), r["relation"], _num(r.get("tolerance")))
+        hi = normalised(_num(r.get("null_high")), _num(r["bound"]), r["relation"], _num(r.get("tolerance")))
+        if np.isfinite(lo) and np.isfinite(hi):
+            a, b = np.clip(sorted((lo, hi)), -GLANCE_LIMIT, GLANCE_LIMIT)
+            ax.plot([a, b], [y, y], color="0.75", lw=5, solid_capstyle="butt", zorder=1)
+        x = float(np.clip(_num(r["margin_rel"]), -GLANCE_LIMIT, GLANCE_LIMIT))
+        colour = VERDICT_COLOURS.get(r["verdict"], "k")
+        fragile = r.get("robustness") == "fragile"
+        marker = ">" if x >= GLANCE_LIMIT else "<" if x <= -GLANCE_LIMIT else "o"
+        ax.plot(x, y, marker, ms=7, mec=colour, mfc="white" if fragile else colour, mew=1.6, zorder=3)
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_yticks(range(len(rows)), [r["id"] for r in reversed(rows)], fontsize=7)
+    ax.set_xlim(-GLANCE_LIMIT - 0.2, GLANCE_LIMIT + 0.2)
+    ax.set_xlabel("margin to the bound, relative to |bound| (> 0: the criterion holds); grey: the null's 95 % band")
+    for verdict, colour in VERDICT_COLOURS.items():
+        ax.plot([], [], "o", color=colour, label=verdict)
+    ax.plot([], [], "o", mfc="white", mec="k", label="fragile (flips on a halved or doubled tolerance)")
+    ax.legend(loc="lower right", fontsize=6.5, framealpha=0.9)
+    if others:
+        text = "\n".join(f"{r['id']}: {r['verdict']}" for r in others)
+        ax.text(1.02, 1.0, "no single bound:\n" + text, transform=ax.transAxes, va="top", fontsize=6)
+    figure_title(fig, f"The study's claims at a glance (α = {alpha:g})")
+    return fig
+
+
+def _num(value) -> float:
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return np.nan
 
 
 def damping_laws_figure(table: pd.DataFrame, summary: dict[str, Any], default: dict[str, float] | None = None):
