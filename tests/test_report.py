@@ -95,6 +95,9 @@ def test_claims_ledger_and_page(built):
     assert all(f'id="claim-{cid}"' in page for cid in table["id"])
     assert "tests the 2-DOF model's vibration through the rig" in page and "<img" in page
     assert "claims_at_a_glance" in page and "Independent findings" in page and 'href="model.html"' in page
+    evidence = built / "results" / "figures" / "claims_evidence"
+    assert all((evidence / f"{cid}.png").stat().st_size > 5_000 for cid in table["id"])  # every claim its own figure
+    assert all(f"claims_evidence/{cid}.png" in page for cid in table["id"])
     index = _text(built / "results" / "report" / "index.html")
     first = index.split('class="headline"')[1].split("</p>")[0]
     assert "damping laws" in first and "chance alone" in first and "robust" in first

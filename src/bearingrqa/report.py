@@ -221,10 +221,12 @@ def laws_html(laws: dict) -> str:
             f"{laws['null_best_low']:.0f}–{laws['null_best_high']:.0f}), p = {laws['p_best']:.3g}.</p>")
 
 
-def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Path) -> str:
+def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Path,
+                     evidence_dir: Path | None = None) -> str:
     """The claims page: the claims at a glance, the counts (per evidence class, robust and fragile, per independent
     finding, beyond the study), the damping-law summary, and one table grouped by thesis section whose rows link to
-    the report page that shows each claim."""
+    the report page that shows each claim, to the claim's own evidence figure (``evidence_dir``/{id}.png) and to the
+    study's figure it reproduces."""
     import html
     import os
 
@@ -236,6 +238,13 @@ def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Pa
             return ""
         rel = html.escape(os.path.relpath(hit, page_dir))
         return f'<a href="{rel}"><img src="{rel}" width="{width}" alt="{html.escape(hit.stem)}"></a>'
+
+    def own(cid: str) -> str:
+        path = evidence_dir / f"{cid}.png" if evidence_dir is not None else None
+        if path is None or not path.exists():
+            return ""
+        rel = html.escape(os.path.relpath(path, page_dir))
+        return f'<a href="{rel}"><img src="{rel}" width="220" alt="evidence of {html.escape(cid)}"></a><br>'
 
     claims = ledger["claims"]
     sections: dict[str, list] = {}
@@ -270,7 +279,7 @@ def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Pa
                 f"<td><small>{html.escape(r['p_or_interval'])}</small></td><td>{margin_text}</td>"
                 f"<td><small>{html.escape(robust)}</small></td>"
                 f'<td style="color:{verdict_colour(v)};font-weight:bold">{v.upper()}</td>'
-                f"<td>{thumb(r.get('figure', ''))}</td></tr>")
+                f"<td>{own(r['id'])}{thumb(r.get('figure', ''))}</td></tr>")
     robust, computed = robust_share(ledger)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>bearing-rqa: the study's claims</title>
@@ -297,7 +306,8 @@ is <i>circular</i>. Report pages: <a href="index.html">index</a>, <a href="model
 <h2>The model claims across damping laws</h2>{laws_html(laws)}{thumb('claims_damping_laws')}
 <h2>The ledger</h2>
 <table><tr><th>id</th><th>claim (paraphrased)</th><th>evidence</th><th>criterion</th><th>statistic</th>
-<th>chance level</th><th>p / interval</th><th>margin</th><th>robustness</th><th>verdict</th><th>figure</th></tr>
+<th>chance level</th><th>p / interval</th><th>margin</th><th>robustness</th><th>verdict</th>
+<th>evidence (the claim's own data; the study's figure below)</th></tr>
 {''.join(body)}</table>
 <p><small>config hash {html.escape(str(ledger.get('config_hash', '?')))}; rule <code>claims_page</code>.</small></p>
 </body></html>

@@ -7,6 +7,7 @@
 #   claims_ledger        both merged with the claims that need both branches or the scan:
 #                        results/claims/claims.{csv,md,json}
 #   claims_damping_laws  the model-class claims at every damping law of the scan, with the max-over-laws null
+#   fig_claims_evidence  one figure per claim from its own data (results/figures/claims_evidence/{id}.png)
 #   claims_page          results/report/claims.html (one table by thesis section, thumbnails of the evidence)
 # Target: `snakemake -j2 claims`. Needs: ENV, DATA_SOURCE (common.smk); MODEL_SPEEDS (model.smk); the rules and
 # ROB_CHANCE, CLAIM_PARAMS of robustness.smk; rules.monitoring_table, rules.monitoring_models (monitoring.smk).
@@ -104,6 +105,25 @@ rule claims_ledger:
         ENV
     script:
         "../scripts/claims_ledger.py"
+
+
+rule fig_claims_evidence:
+    input:
+        ledger=rules.claims_ledger.output.json,
+    output:
+        directory("results/figures/claims_evidence"),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    benchmark:
+        "results/benchmarks/fig_claims_evidence.tsv"
+    log:
+        "logs/claims/fig_claims_evidence.log",
+    conda:
+        ENV
+    script:
+        "../scripts/claims_evidence.py"
 
 
 rule claims_damping_laws:

@@ -129,6 +129,7 @@ rule claims_page:
         ledger=rules.claims_ledger.output.json,
         laws=rules.claims_damping_laws.output.json,
         figures=CLAIM_FIGURES,
+        evidence=rules.fig_claims_evidence.output[0],
     output:
         report(f"{REPORT_DIR}/claims.html", caption="../report/claims.rst", category="Report",
                labels={"page": "claims"}),
@@ -149,6 +150,7 @@ rule claims_page:
 rule claims:
     input:
         rules.claims_ledger.output,
+        rules.fig_claims_evidence.output,
         rules.claims_damping_laws.output,
         rules.claims_page.output,
 

@@ -14,6 +14,7 @@ log = setup_rule_logging(snakemake.log[0], "claims_page")
 ledger = load_ledger(snakemake.input.ledger)
 laws = json.loads(Path(snakemake.input.laws).read_text())
 out = Path(snakemake.output[0])
-page = claims_page_html(ledger, laws, [Path(p) for p in snakemake.input.figures], out.parent)
+page = claims_page_html(ledger, laws, [Path(p) for p in snakemake.input.figures], out.parent,
+                        Path(snakemake.input.evidence))
 write_text(out, page)
 log.info("wrote %s: %d claims", out, len(ledger["claims"]))

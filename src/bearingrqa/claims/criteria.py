@@ -120,6 +120,19 @@ def bounded(out: Outcome, bound: float, relation: str, tolerance: float = np.nan
     return out
 
 
+def sliced(out: Outcome, values, held, band: tuple[float, float] | None = None, line: float | None = None,
+           what: str = "") -> Outcome:
+    """Record the per-slice statistics an outcome aggregates (each curve's, speed's or case's), whether each meets its
+    per-slice criterion, and that criterion's range (``band``) or bound (``line``): the claim's evidence figure."""
+    v = np.asarray(values, dtype=float).ravel()
+    out.extra["slices"] = {"values": [None if np.isnan(x) else float(x) for x in v],
+                           "held": [bool(h) for h in np.broadcast_to(np.asarray(held, dtype=bool), np.shape(values)
+                                                                      ).ravel()],
+                           "band": None if band is None else [float(b) if np.isfinite(b) else None for b in band],
+                           "line": None if line is None else float(line), "what": what}
+    return out
+
+
 def not_assessed(reason: str, **extra) -> Outcome:
     return Outcome(reason=reason, verdict=NOT_ASSESSED, extra=extra)
 
@@ -246,11 +259,12 @@ def variation(means: np.ndarray) -> np.ndarray:
 
 
 def curve_share(values: np.ndarray, curve_stat, hold, min_share: float, n_perm: int, rng: np.random.Generator,
-                alpha: float, describe, shared: Sequence[int] = (), strict: bool = False) -> Outcome:
+                alpha: float, describe, shared: Sequence[int] = (), strict: bool = False,
+                band: tuple[float, float] | None = None, line: float | None = None, what: str = "") -> Outcome:
     """Share of curves (rows of ``values`` (..., level)) for which ``hold(curve_stat(v))`` is true; criterion: share
     ≥ ``min_share`` (> with ``strict``). Null: the rows permuted along the levels (``shared`` axes alike).
     ``curve_stat`` maps (..., level) to (...) and must accept a leading draw axis; ``describe(stat, share)`` words
-    the statistic."""
+    the statistic; ``band`` / ``line``, ``what``: the per-slice criterion and the slices, for the evidence figure."""
     stat = np.asarray(curve_stat(values), dtype=float)
     observed = float(share(hold(stat), ~np.isnan(stat)))  # an infinite ratio is a valid (extreme) statistic
     if not np.isfinite(observed):
@@ -260,6 +274,7 @@ def curve_share(values: np.ndarray, curve_stat, hold, min_share: float, n_perm: 
     crit = (lambda x: x > min_share + 1e-12) if strict else (lambda x: x >= min_share - 1e-12)
     out = Outcome(statistic=observed, criterion_met=bool(crit(observed)), statistic_text=describe(stat, observed))
     bounded(out, min_share, ">" if strict else "≥")
+    sliced(out, stat, hold(stat), band=band, line=line, what=what)
     return finish(with_null(out, null, crit(null), best=1.0), alpha)
 
 
@@ -285,6 +300,7 @@ def location(levels: np.ndarray, values: np.ndarray, low: float, high: float, mi
                   statistic_text=f"{word} in [{low:g}, {high:g}] for {100 * observed:.0f} % of {found.size} {what} "
                                  f"(at {_listing(found)})")
     bounded(out, min_share, relation)
+    sliced(out, at, (at >= low - 1e-9) & (at <= high + 1e-9), band=(low, high), what=f"{what}: the {word}'s level")
     passed = null > min_share + 1e-12 if strict else null >= min_share - 1e-12
     return finish(with_null(out, null, passed, best=1.0), alpha)
 
@@ -305,6 +321,7 @@ def trend(levels: np.ndarray, values: np.ndarray, sign: int, min_rho: float, n_p
                   statistic_text=f"mean Spearman ρ {observed:+.2f} over {np.isfinite(rho).sum()} {what} (claimed: a "
                                  f"{claimed}, ρ {relation} {bound:+.2f}; direction: {direction})")
     bounded(out, bound, relation)
+    sliced(out, rho, sign * rho >= min_rho, line=bound, what=f"{what}: Spearman ρ")
     return finish(with_null(out, null, sign * null >= min_rho, lower_is_extreme=sign < 0, best=float(sign)), alpha)
 
 
@@ -323,6 +340,7 @@ def insensitivity(values: np.ndarray, bound: float, n_perm: int, rng: np.random.
                   statistic_text=f"mean coefficient of variation over the levels {observed:.3f} "
                                  f"({np.isfinite(cv).sum()} {what})")
     bounded(out, bound, "≤")
+    sliced(out, cv, cv <= bound, line=bound, what=f"{what}: coefficient of variation")
     replicated = (np.isfinite(v).sum(-1) >= 2).all(-1)
     if replicated.any():
         rows = v[replicated]
@@ -360,6 +378,7 @@ def constancy(values: np.ndarray, target: float, tol: float, alpha: float, n_boo
                                  f"means {np.nanmin(means):.3g}–{np.nanmax(means):.3g}",
                   chance_text="a level statement: permuting the clearances leaves it unchanged, no chance level")
     bounded(out, tol, "≤")
+    sliced(out, dev, dev <= tol, line=tol, what=f"{what}: |mean − {target:g}|")
     nw = np.isfinite(v).sum(-1)
     if n_boot and rng is not None and (nw >= 2).all():
         draws = np.empty(n_boot)
@@ -389,6 +408,7 @@ def periodicity(spread: np.ndarray, peak_to_peak: np.ndarray, random_spread: np.
                                  f"{int(np.isfinite(ratio).sum())} {what} "
                                  f"({_listing(ratio, '.3f')})")
     bounded(out, bound, "≤")
+    sliced(out, ratio, ratio <= bound, line=bound, what=f"{what}: spread / peak-to-peak")
     return finish(with_null(out, null, null <= bound, lower_is_extreme=True), alpha)
 
 

@@ -59,7 +59,8 @@ def _m2(d: ClaimData, s: ClaimSettings) -> Outcome:
                          lambda r: r >= s.quiet_ratio, s.majority, s.permutations, s.rng("M2"), s.alpha,
                          lambda st, sh: f"ratio above/below 30 µm {K._listing(st, '.2f')}: ≥ {s.quiet_ratio:g} at "
                          f"{_speed_words(st, sh)}",
-                         strict=True)
+                         strict=True,
+                         line=s.quiet_ratio, what="speeds, lowest first: spread above / below 30 µm")
 
 
 @claim("M3", "7.2", "A slight discontinuity of the response appears at 16 µm.", "model", "location",
@@ -74,7 +75,8 @@ def _m3(d: ClaimData, s: ClaimSettings) -> Outcome:
     return K.curve_share(ev["spread_ay"].values[:, keep], lambda v: K.jump_at(rics[keep], v),
                          lambda a: (a >= lo) & (a <= hi), s.majority, s.permutations, s.rng("M3"), s.alpha,
                          lambda st, sh: f"largest step at {K._listing(st)} µm: in range at {_speed_words(st, sh)}",
-                         strict=True)
+                         strict=True,
+                         band=(lo, hi), what="speeds, lowest first: the largest step (µm)")
 
 
 @claim("M4", "7.2", "The response changes qualitatively (a bifurcation) at about 30 µm.", "model", "location",
@@ -93,7 +95,8 @@ def _step_in(d: ClaimData, s: ClaimSettings, cid: str, low: float, high: float) 
                          lambda a: (a >= low) & (a <= high), s.majority, s.permutations, s.rng(cid), s.alpha,
                          lambda st, sh: f"step at {K._listing(st)} µm: in {low:g}–{high:g} µm at "
                          f"{_speed_words(st, sh)}",
-                         strict=True)
+                         strict=True,
+                         band=(low, high), what="speeds, lowest first: the fitted step (µm)")
 
 
 @claim("M5", "7.2", "For C3 and C4 clearances the number of solutions (the Poincaré spread) grows steadily with "

@@ -29,6 +29,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "amplitude_figure", "confusion_figure", "importance_figure", "not_assessed_figure", "predicted_vs_true_figure",
     ),
     "robustness": ("damping_phase_figure", "effect_size_figure", "sensitivity_null_figure",),
-    "claims": ("claims_glance_figure", "damping_laws_figure"),
+    "claims": ("claim_evidence_figure", "claims_glance_figure", "damping_laws_figure"),
     "specification": ("specification_curve_figure",),
 })

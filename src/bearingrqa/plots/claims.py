@@ -108,3 +108,48 @@ def damping_laws_figure(table: pd.DataFrame, summary: dict[str, Any], default: d
     bx.set_title(f"p = {summary['p_best']:.3g}", fontsize=9)
     figure_title(fig, "Model-class claims of the study across damping laws (issue 22)")
     return fig
+
+
+def claim_evidence_figure(rec: dict[str, Any]):
+    """One claim's own evidence: left, every slice it judges (each curve's, speed's or case's statistic, in the
+    order of its array), green where the per-slice criterion holds, with the criterion's range or bound; right, the
+    statistic the verdict reads against its bound, with the null's 95 % band. A claim without slices shows its
+    statistic alone."""
+    slices = (rec.get("extra") or {}).get("slices") or {}
+    values = np.array([np.nan if v is None else v for v in slices.get("values", [])], dtype=float)
+    held = np.array(slices.get("held", [False] * values.size), dtype=bool)
+    fig, (ax, bx) = new_figure(1, 2, figsize=(8.0, 2.8), gridspec_kw={"width_ratios": [2.4, 1.0]})
+    if values.size:
+        x = np.arange(values.size)
+        finite = np.isfinite(values)
+        shown = np.where(np.isinf(values), np.nan, values)
+        ax.scatter(x[finite & held], shown[finite & held], s=14, color=VERDICT_COLOURS["reproduced"],
+                   label="slice meets its criterion")
+        ax.scatter(x[finite & ~held], shown[finite & ~held], s=14, color=VERDICT_COLOURS["not reproduced"],
+                   label="slice does not")
+        band = slices.get("band")
+        if band and len(band) == 2:
+            lo, hi = (np.nan if b is None else b for b in band)
+            ax.axhspan(lo if np.isfinite(lo) else np.nanmin(shown), hi if np.isfinite(hi) else np.nanmax(shown),
+                       color="0.85", zorder=0, label="criterion per slice")
+        elif slices.get("line") is not None:
+            ax.axhline(slices["line"], color="k", lw=0.8, ls="--", label="criterion per slice")
+        ax.set_xlabel(f"slice ({slices.get('what') or 'in the order of the claim’s array'})")
+        ax.set_ylabel("per-slice statistic")
+        ax.legend(fontsize=6.5, loc="best")
+    else:
+        ax.text(0.5, 0.5, "one statistic: no slices", ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+    stat, bound = _num(rec.get("statistic_value")), _num(rec.get("bound"))
+    lo, hi = _num(rec.get("null_low")), _num(rec.get("null_high"))
+    if np.isfinite(lo) and np.isfinite(hi):
+        bx.plot([0, 0], [lo, hi], color="0.6", lw=8, solid_capstyle="butt", label="null 95 % band")
+    if np.isfinite(stat):
+        bx.plot(0, stat, "o", ms=8, color=VERDICT_COLOURS.get(rec.get("verdict"), "k"), label="statistic")
+    if np.isfinite(bound):
+        bx.axhline(bound, color="k", lw=1.0, ls="--", label=f"bound ({rec.get('relation', '')} {bound:.3g})")
+    bx.set_xticks([])
+    bx.set_title(str(rec.get("verdict", "")), fontsize=8)
+    bx.legend(fontsize=6.5, loc="best")
+    figure_title(fig, f"{rec.get('id', '')}: {rec.get('claim', '')}"[:110])
+    return fig
