@@ -75,11 +75,21 @@ def _e2(d: ClaimData, s: ClaimSettings) -> Outcome:
 
 
 @claim("E3", "7.3.2", "The largest ring temperature difference is at the middle clearances.", "experiment",
-       "location", "at every speed the bearing-mean ΔT peaks at neither the smallest nor the largest clearance",
-       EXP_OUT, page="experiment", figure="fig7_16_",
-       reads=("delta_t_c",))
+       "location", "pooled over the (bearing, speed) series: the clearance of the largest ΔT (inner − outer ring) is "
+       "a middle one (neither the smallest nor the largest) for more than {majority} of them; null: the clearances "
+       "permuted per series (finer than every speed's bearing-mean peak, whose best outcome has chance (2/3)^5 = "
+       "0.13 ≥ α)", EXP_OUT, page="experiment", figure="fig7_16_", reads=("delta_t_c",))
 def _e3(d: ClaimData, s: ClaimSettings) -> Outcome:
-    return from_entry(_entry(d, "experiment", "experiment_delta_t"), s)
+    c = _cube(d, "delta_t_c")
+    if c is None or not np.isfinite(c["delta_t_c"].values).any():
+        return not_assessed("needs temperatures")
+    c = c.sortby("ric")
+    rics = c["ric"].values.astype(float)
+    if rics.size < 3:
+        return not_assessed("needs ≥ 3 clearances")
+    dt = c["delta_t_c"].transpose("bearing", "speed", "ric").values
+    return K.location(rics, dt, rics[1], rics[-2], s.majority, s.permutations, s.rng("E3"), s.alpha, how="max",
+                      what="(bearing, speed) series", strict=True)
 
 
 @claim("E4", "7.3.2", "That temperature anomaly coincides with the model's bifurcation near 30 µm.", "experiment",
@@ -142,7 +152,7 @@ def _e7(d: ClaimData, s: ClaimSettings) -> Outcome:
                                          f"of {e['n_recordings']} recordings")
     out.chance_text = "an estimate of the embedding, not an association: no chance level"
     if out.interval is not None:
-        out.interval_what = f"{out.interval_what or '95 % interval'} (% of the recordings with m = 3)"
+        out.interval_what = f"{out.interval_what or '95 % interval'}, in % of the recordings"
     out.statistic = float(min(e["observed"], e["share_tau_pct"]))
     return K.bounded(out, 80.0, "≥")
 
@@ -201,7 +211,8 @@ def _e10r(d: ClaimData, s: ClaimSettings) -> Outcome:
        "group", SENS_OUT, page="sensitivity", figure="fig7_39_",
        group=SENSITIVITY_GROUP)
 def _e11(d: ClaimData, s: ClaimSettings) -> Outcome:
-    return from_entry(_entry(d, "sensitivity", "sensitivity_top3"), s)
+    out = from_entry(_entry(d, "sensitivity", "sensitivity_top3"), s)
+    return K.bounded(out, 1.0, "≥") if out.verdict != K.NOT_ASSESSED else out  # 1: all three in the group
 
 
 def _vertex_claim(d: ClaimData, s: ClaimSettings, cid: str, parts) -> Outcome:

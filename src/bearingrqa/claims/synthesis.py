@@ -189,10 +189,13 @@ def _s8(d: ClaimData, s: ClaimSettings) -> Outcome:
     r = _gain_row(d, "rqa", "dummy")
     if r is None or r["n_groups"] < MIN_GROUPS:
         return not_assessed(f"needs a pooled RQA regression over ≥ {MIN_GROUPS} bearings (monitoring stage)")
-    met = bool(r["value_a"] <= (1 - MIN_GAIN) * r["value_b"])
-    out = Outcome(statistic=float(r["gain"]), criterion_met=met, interval=(float(r["low"]), float(r["high"])),
-                  interval_what="paired bootstrap 95 % interval of the gain over bearings",
-                  statistic_text=f"MAE {r['value_a']:.2f} (RQA) against {r['value_b']:.2f} (dummy)",
+    ratio = float(r["value_a"] / r["value_b"])
+    met = bool(ratio <= 1 - MIN_GAIN)
+    out = Outcome(statistic=ratio, criterion_met=met, interval=(float(r["low"]), float(r["high"])),
+                  interval_what="paired bootstrap 95 % interval of the gain (MAE) over bearings",
+                  bound=1 - MIN_GAIN, relation="≤",
+                  statistic_text=f"MAE {r['value_a']:.2f} (RQA) against {r['value_b']:.2f} (dummy): ratio "
+                                 f"{ratio:.3f}",
                   chance_text=f"the dummy (training mean): MAE {r['value_b']:.2f}; chance = gain 0")
     out = K.finish(out, s.alpha)
     if r["low"] <= 0 <= r["high"]:  # the gain's interval holds 0: what the dummy (chance) gives
@@ -212,10 +215,12 @@ def _s9(d: ClaimData, s: ClaimSettings) -> Outcome:
     r = _gain_row(d, "both", "classical")
     if r is None or r["n_groups"] < MIN_GROUPS:
         return not_assessed(f"needs a pooled comparison over ≥ {MIN_GROUPS} bearings (monitoring stage)")
-    out = Outcome(statistic=float(r["gain"]), criterion_met=bool(r["high"] >= 0),
+    # the verdict reads the interval: above 0 reproduced, on 0 indistinguishable from chance, below 0 not
+    out = Outcome(statistic=float(r["low"]), criterion_met=bool(r["low"] > 0), bound=0.0, relation=">",
                   interval=(float(r["low"]), float(r["high"])),
-                  interval_what="paired bootstrap 95 % interval of the gain over bearings",
-                  statistic_text=f"MAE {r['value_a']:.2f} (both) against {r['value_b']:.2f} (classical)",
+                  interval_what="paired bootstrap 95 % interval of the gain (MAE) over bearings",
+                  statistic_text=f"MAE {r['value_a']:.2f} (both) against {r['value_b']:.2f} (classical): gain "
+                                 f"{float(r['gain']):.3g}, interval's lower end {float(r['low']):.3g}",
                   chance_text="gain 0: RQA adds nothing")
     out = K.finish(out, s.alpha)
     if r["low"] <= 0 <= r["high"]:

@@ -16,6 +16,7 @@ from bearingrqa.experiment.sources import (
     Step,
     array_signal,
     key_steps,
+    listed_candidates,
     listed_names,
     only_signal,
     scalar_value,
@@ -74,7 +75,8 @@ def open_mat5(source: Source) -> Signal:
 
     values = signal_vector(load(steps, key), steps[-1].column, source, key)
     return array_signal(values, key, lambda name: scalar_value(load(key_steps(name, ".", source.path), name),
-                                                                  source, name))
+                                                                  source, name),
+                        "variables: " + listed_candidates(listed))
 
 
 # HDF5 and MATLAB v7.3 (h5py, read by range) ---------------------------------------------------------------------
@@ -142,7 +144,8 @@ def _h5_scalar(h5file: Any, dataset: Any, name: str, source: Source, matlab: boo
 def open_h5(source: Source, h5file: Any, matlab: bool) -> Signal:
     import h5py
 
-    key = source.key or only_signal(_h5_members(h5file), source, "dataset")
+    members = {} if source.key else _h5_members(h5file)  # the candidates: only a file read without a key lists them
+    key = source.key or only_signal(members, source, "dataset")
     steps = key_steps(key, "./" if matlab else "/", source.path)
     node = _h5_node(h5file, steps, source, key)
     if not isinstance(node, h5py.Dataset):
@@ -169,4 +172,5 @@ def open_h5(source: Source, h5file: Any, matlab: bool) -> Signal:
         return np.asarray(node[tuple(index)], dtype=float).reshape(-1)
 
     return Signal(key, node.shape[axis] if node.ndim else 1, read,
-                  lambda name: _h5_scalar(h5file, node, name, source, matlab))
+                  lambda name: _h5_scalar(h5file, node, name, source, matlab),
+                  holds="datasets: " + listed_candidates(members) if members else "")

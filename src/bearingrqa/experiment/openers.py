@@ -17,6 +17,7 @@ from bearingrqa.experiment.sources import (
     Step,
     array_signal,
     key_steps,
+    listed_candidates,
     listed_names,
     only_signal,
     scalar_value,
@@ -29,7 +30,7 @@ def _open_npy(source: Source) -> Signal:
     array = np.load(source.path, mmap_mode="r")
     steps = key_steps(source.key, path=source.path) if source.key else [Step("")]
     return array_signal(signal_vector(array, steps[-1].column, source, source.key or source.path.name),
-                         source.key or source.path.name)
+                         source.key or source.path.name, holds=f"one array of shape {array.shape}")
 
 
 def _open_npz(source: Source) -> Signal:
@@ -45,7 +46,8 @@ def _open_npz(source: Source) -> Signal:
             raise RecordingError(source.path, f"no array {name!r}; arrays: {listed_names(list(arrays))}", key=name)
         return scalar_value(arrays[name], source, name)
 
-    return array_signal(signal_vector(arrays[steps[0].name], steps[-1].column, source, key), key, scalar)
+    return array_signal(signal_vector(arrays[steps[0].name], steps[-1].column, source, key), key, scalar,
+                        "arrays: " + listed_candidates({n: a.shape for n, a in arrays.items()}))
 
 
 def _open_wav(source: Source) -> Signal:
@@ -77,7 +79,8 @@ def _open_wav(source: Source) -> Signal:
                                 offset=offset + lo * channels * dtype.itemsize)
         return (block.reshape(-1, channels)[:, channel] if channels > 1 else block).astype(float)
 
-    signal = Signal(key, shape[0], read, stored_fs_hz=float(rate), stored_from="the WAV header")
+    signal = Signal(key, shape[0], read, stored_fs_hz=float(rate), stored_from="the WAV header",
+                    holds=f"{channels} channel{'s' if channels > 1 else ''}, key 1 to {channels}")
     if dtype.kind in "iu":  # integer PCM: ±2^(bits−1) is full scale; unsigned (8-bit) is offset by 2^(bits−1)
         signal.full_scale = 2.0 ** (8 * dtype.itemsize - 1)
         signal.offset = signal.full_scale if dtype.kind == "u" else 0.0
@@ -109,7 +112,8 @@ def _open_tdms(source: Source, tdms: Any) -> Signal:
 
     return Signal(key, len(channel), lambda lo, hi: np.asarray(channel.read_data(lo, hi - lo), dtype=float), scalar,
                   stored_fs_hz=float(f"{1.0 / float(increment):.12g}") if increment else None,
-                  stored_from=f"wf_increment {increment} s of channel {key!r}" if increment else "")
+                  stored_from=f"wf_increment {increment} s of channel {key!r}" if increment else "",
+                  holds="channels: " + listed_candidates({name: (len(c),) for name, c in channels.items()}))
 
 
 @contextmanager

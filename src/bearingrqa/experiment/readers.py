@@ -25,7 +25,10 @@ The rate: ``fs_hz`` (given), else ``fs_key`` (a scalar the file stores: a variab
 attribute or TDMS property), else what the format stores (WAV header, TDMS ``wf_increment``); a given rate
 must agree with a stored one to 0.5 %. ``scale`` multiplies the accelerations (to m/s², e.g. 9.80665 for g),
 ``start_s`` and ``duration_s`` cut a stretch (in samples of the rate). A file holding one signal needs no
-``key``. Every problem raises :class:`RecordingError` naming the file and the key (or column and line).
+``key``; but a file's only candidate is never taken as the signal where it is named for another role (its time
+axis, above all: :data:`~bearingrqa.experiment.schema.NOT_SIGNAL_NAMES`) or steps by a constant like a time or
+index vector (:func:`~bearingrqa.experiment.recordings.refuse_axis`): a ``key`` naming it reads it. Every problem
+raises :class:`RecordingError` naming the file and the key (or column and line).
 """
 
 from __future__ import annotations
@@ -41,7 +44,14 @@ from typing import Any
 import numpy as np
 
 from bearingrqa.experiment.openers import open_signal
-from bearingrqa.experiment.recordings import Chunk, RecordingInfo, iter_recording, recording_columns, scan_recording
+from bearingrqa.experiment.recordings import (
+    Chunk,
+    RecordingInfo,
+    iter_recording,
+    recording_columns,
+    refuse_axis,
+    scan_recording,
+)
 from bearingrqa.experiment.schema import (
     CHUNK_ROWS,
     RATE_TOLERANCE,
@@ -50,7 +60,7 @@ from bearingrqa.experiment.schema import (
     CsvDialect,
     RecordingError,
 )
-from bearingrqa.experiment.sources import Signal, Source, recording_source
+from bearingrqa.experiment.sources import Signal, Source, only_signal, recording_source
 
 ACCELERATIONS = ("acc_vertical", "acc_horizontal")  # the columns ``scale`` converts to m/s²
 SNIFF_BYTES = 1 << 16  # the start of a text file read to find its delimiter and decimal mark
@@ -147,7 +157,8 @@ def _is_number(text: str) -> bool:
 def csv_dialect(source: Source) -> CsvDialect:
     """The dialect of a delimited text recording: the schema's own CSV where the header splits on commas into the
     schema's columns (and no key is given), else the delimiter that splits the first lines alike, the decimal
-    comma where numbers hold one, and the key (or the file's only column)."""
+    comma where numbers hold one, and the key (or the file's only column, unless it is named for another role:
+    :func:`~bearingrqa.experiment.sources.only_signal`)."""
     if not source.path.is_file():
         raise RecordingError(source.path, "file does not exist")
     with open(source.path, encoding="utf-8", errors="replace") as fh:
@@ -166,9 +177,10 @@ def csv_dialect(source: Source) -> CsvDialect:
                              "columns", line=1)
     decimal = "," if sep != "," and any(re.search(r"\d,\d", line) for line in data) else "."
     key = source.key
-    if key is None and len(fields) == 1:  # one column: the signal itself
-        key = fields[0]
-    return CsvDialect(sep, decimal, key)
+    if key is None and len(fields) == 1:  # one column: the signal itself, unless it is the time axis (or the like)
+        key = only_signal({fields[0]: None}, source, "column", "; a recording in the CSV schema holds its signal in "
+                          "column 'acc_vertical'")
+    return CsvDialect(sep, decimal, key, named=source.key is not None)
 
 
 # ---- the one function: chunks of any recording ---------------------------------------------------------------------
@@ -195,17 +207,27 @@ def recording_chunks(source: str | Path | Source, columns: Sequence[str] | None 
             warnings.warn(f"{source.path}, key '{signal.key}': integer PCM read as ±1 at full scale ±"
                           f"{signal.full_scale:.0f} with no scale given: give the manifest's 'scale' (m/s² at full "
                           "scale) to read m/s²", RecordingWarning, stacklevel=2)
-        for lo in range(first, stop, chunk_rows):
-            values = signal.read(lo, min(stop, lo + chunk_rows))
-            bad = np.flatnonzero(~np.isfinite(values))
-            if bad.size:
-                raise RecordingError(source.path, f"value is {values[bad[0]]}: NaN and inf are not allowed",
-                                     key=signal.key, sample=lo + int(bad[0]) + 1)
+        chunks = _signal_chunks(source, signal, first, stop, chunk_rows)
+        if source.key is None:  # a signal no key names: never a time or index vector
+            chunks = refuse_axis(chunks, source.path, signal.key, lambda: signal.holds or "this signal only")
+        for chunk in chunks:
+            values = chunk.columns["acc_vertical"]
             if signal.full_scale is not None:
                 values = (values - signal.offset) / signal.full_scale
             if source.scale is not None:
                 values = values * source.scale
-            yield Chunk(lo + 1, {"acc_vertical": values})
+            yield Chunk(chunk.first_line, {"acc_vertical": values})
+
+
+def _signal_chunks(source: Source, signal: Signal, first: int, stop: int, chunk_rows: int) -> Iterator[Chunk]:
+    """The samples [first, stop) of a signal as they are in the file, in chunks, every one finite."""
+    for lo in range(first, stop, chunk_rows):
+        values = signal.read(lo, min(stop, lo + chunk_rows))
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise RecordingError(source.path, f"value is {values[bad[0]]}: NaN and inf are not allowed",
+                                 key=signal.key, sample=lo + int(bad[0]) + 1)
+        yield Chunk(lo + 1, {"acc_vertical": values})
 
 
 def _csv_rate(source: Source) -> float:

@@ -13,6 +13,9 @@ import numpy as np
 import pandas as pd
 
 from bearingrqa.experiment.schema import (
+    AXIS_MIN_SAMPLES,
+    AXIS_STEP_RTOL,
+    AXIS_VALUE_EPS,
     CHUNK_ROWS,
     OPTIONAL_COLUMNS,
     RATE_TOLERANCE,
@@ -25,6 +28,7 @@ from bearingrqa.experiment.schema import (
     read_text_csv,
     text_csv_options,
 )
+from bearingrqa.experiment.sources import listed_names
 
 
 def recording_columns(path: str | Path, dialect: CsvDialect = SCHEMA_CSV) -> list[str]:
@@ -100,6 +104,33 @@ def _parsed_chunks(path: Path, wanted: list[str] | None, chunk_rows: int, dialec
         raise RecordingError(path, f"malformed CSV ({err})") from None
 
 
+def refuse_axis(chunks: Iterable[Chunk], path: str | Path, key: str, holds: Callable[[], str]) -> Iterator[Chunk]:
+    """The chunks, passed on; at their end, refused where their ``acc_vertical`` steps by a constant (a time or
+    sample-index vector, not a signal: strictly monotonic over at least ``AXIS_MIN_SAMPLES`` samples, every step
+    the mean one to ``AXIS_STEP_RTOL`` of it plus ``AXIS_VALUE_EPS`` × the largest |value|). Every reader streams
+    its signal through this unless the manifest's key names it; ``key``: the signal's column or key, ``holds``:
+    what the file holds (called only to refuse)."""
+    n, first, last, low, high, peak, monotonic = 0, 0.0, 0.0, np.inf, -np.inf, 0.0, True
+    for chunk in chunks:
+        values = chunk.columns.get("acc_vertical")
+        if monotonic and values is not None and len(values):
+            steps = np.diff(values if n == 0 else np.concatenate(([last], values)))
+            if steps.size:
+                low, high = min(low, float(steps.min())), max(high, float(steps.max()))
+                monotonic = low > 0 or high < 0
+            first = float(values[0]) if n == 0 else first
+            last, peak, n = float(values[-1]), max(peak, float(np.abs(values).max())), n + len(values)
+        yield chunk
+    if not monotonic or n < max(AXIS_MIN_SAMPLES, 2):
+        return
+    step = (last - first) / (n - 1)
+    if high - low <= AXIS_STEP_RTOL * abs(step) + AXIS_VALUE_EPS * peak:
+        raise RecordingError(path, f"give a key: the signal {key!r} steps by a constant {step:.6g} over all its {n} "
+                             f"samples ({first:.6g} to {last:.6g}), so it is a time or sample-index axis, never taken "
+                             f"as the signal; the file holds {holds()}; key {key!r} reads it as the signal all the "
+                             "same", "key")
+
+
 def iter_recording(
     path: str | Path, columns: Sequence[str] | None = None, chunk_rows: int = CHUNK_ROWS,
     dialect: CsvDialect = SCHEMA_CSV,
@@ -107,11 +138,22 @@ def iter_recording(
     """Stream a CSV recording in chunks of ``chunk_rows`` rows (memory O(chunk), whatever the length).
 
     Every cell of the ``columns`` read (default: all) must be a finite number; ``time_s``, when read, must
-    increase strictly across the whole file. Errors name the file, the column and the line. ``dialect``: a
-    CSV in another dialect or layout (:class:`CsvDialect`); chunks carry the schema's column names. For
-    recordings in any format, see :func:`bearingrqa.experiment.readers.recording_chunks`.
+    increase strictly across the whole file; ``acc_vertical``, when read, must not step by a constant like a time
+    axis (:func:`refuse_axis`) unless the manifest's key names its column (``dialect.named``). Errors name the
+    file, the column and the line. ``dialect``: a CSV in another dialect or layout (:class:`CsvDialect`); chunks
+    carry the schema's column names. For recordings in any format, see
+    :func:`bearingrqa.experiment.readers.recording_chunks`.
     """
     path = Path(path)
+    chunks = _csv_chunks(path, columns, chunk_rows, dialect)
+    if not dialect.named:
+        chunks = refuse_axis(chunks, path, dialect.file_column("acc_vertical"), lambda: "columns: " + listed_names(
+            list(read_text_csv(path, nrows=0, dialect=dialect).columns)))
+    yield from chunks
+
+
+def _csv_chunks(path: Path, columns: Sequence[str] | None, chunk_rows: int, dialect: CsvDialect) -> Iterator[Chunk]:
+    """The chunks of :func:`iter_recording`, every cell and the time checked."""
     header = recording_columns(path, dialect)
     wanted = None if columns is None else [c for c in columns if c in header]
     if dialect.key is not None:  # outside the schema: only the columns read, never the others

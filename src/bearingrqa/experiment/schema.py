@@ -9,6 +9,7 @@ by :mod:`bearingrqa.experiment.recordings`, recordings in other formats by :mod:
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,6 +42,33 @@ TRUTH_PREFIX = "true_"  # manifest columns holding a generated recording's true 
 SUMMARY_FIELDS = ("fs_hz", "n_samples", "recorded_duration_s", "measured_fs_hz", "has_horizontal",
                   "has_temperatures", "n_windows", "delta_t_c", "delta_ric_um", "operating_ric_um", "thermal_basis",
                   "t_inner_c", "t_outer_c")
+# Names of columns and keys that hold something other than the signal, with what they hold: a file's only candidate
+# so named (its time axis, above all) is never taken as the signal; only a manifest ``key`` naming it reads it
+# [issue 30]. Names as :func:`named_role` writes them (lower case, a unit in brackets dropped, spaces and dashes as
+# '_'), matched whole: CWRU's ``X097_DE_time`` is a signal.
+NOT_SIGNAL_NAMES: dict[str, str] = {
+    **dict.fromkeys(("time_s", "time", "times", "t", "t_s", "time_ms", "time_us", "time_ns", "timestamp",
+                     "timestamps", "time_stamp", "datetime", "date", "seconds", "sec", "secs", "elapsed",
+                     "elapsed_time", "elapsed_s", "relative_time", "absolute_time", "x_time", "time_axis",
+                     "time_vector", "tvec"), "the time axis"),
+    **dict.fromkeys(("index", "idx", "i", "n", "no", "nr", "number", "sample", "samples", "sample_index",
+                     "sample_no", "sample_nr", "sample_number", "count", "counter", "step", "frame", "row"),
+                    "a sample index"),
+    **dict.fromkeys(("v_ir", "v_or"), "a thermistor voltage"),
+    **dict.fromkeys(("temperature", "temperatures", "temp", "temperature_c", "t_ir", "t_or", "t_inner", "t_outer",
+                     "t_inner_c", "t_outer_c"), "a temperature"),
+    **dict.fromkeys(("acc_horizontal",), "the horizontal acceleration"),
+    **dict.fromkeys(("fs", "fs_hz", "sr", "rate", "sample_rate", "sampling_rate", "sample_frequency",
+                     "samplefrequency", "frequency", "freq", "f", "f_hz"), "a sampling rate or frequency axis"),
+    **dict.fromkeys(("rpm", "speed", "speed_hz", "tacho", "tachometer", "keyphasor"), "the shaft speed"),
+}
+# A series that steps by a constant (a time or index vector) is never taken as the signal either, unless a manifest
+# ``key`` names it [issue 30]: strictly monotonic over at least AXIS_MIN_SAMPLES samples, its steps equal to
+# AXIS_STEP_RTOL of the step plus the rounding of values stored in single precision (AXIS_VALUE_EPS × the largest
+# |value|), so a float32 time vector is caught too (bearingrqa.experiment.recordings.refuse_axis).
+AXIS_MIN_SAMPLES = 8
+AXIS_STEP_RTOL = 1e-6
+AXIS_VALUE_EPS = 4 * float(np.finfo(np.float32).eps)
 CHUNK_ROWS = 1 << 18  # rows per streamed chunk: ~10 MB of floats for five columns
 RATE_TOLERANCE = 5e-3  # relative disagreement allowed between the manifest's fs_hz and the time column
 
@@ -61,6 +89,15 @@ class RecordingError(ValueError):
             where += f", sample {sample}"
         super().__init__(f"{where}: {message}")
         self.path, self.column, self.line, self.key, self.sample = str(path), column, line, key, sample
+
+
+def named_role(name: str) -> str | None:
+    """What a column or key is named for where that is not the signal (:data:`NOT_SIGNAL_NAMES`: ``'Time (s)'``,
+    ``'sensors/time'``, ``'Measurement/Time'`` name the time axis), else None. Its last part (after ``/`` or ``.``)
+    is matched, in lower case, a trailing unit or index in brackets dropped, spaces and dashes read as '_'."""
+    text = re.sub(r"\s*[(\[{][^()\[\]{}]*[)\]}]\s*$", "", str(name).strip()).strip("/")
+    last = re.split(r"[/.]", text)[-1]
+    return NOT_SIGNAL_NAMES.get(re.sub(r"[\s\-]+", "_", last.strip().lower()))
 
 
 def numeric_column(frame: pd.DataFrame, column: str, path: Path, *, finite: bool = True,
@@ -94,12 +131,15 @@ def numeric_column(frame: pd.DataFrame, column: str, path: Path, *, finite: bool
 class CsvDialect:
     """How a delimited text recording is written: delimiter ``sep``, ``decimal`` mark and, for a file outside
     the schema, the column ``key`` that holds the vertical acceleration (then other columns are ignored, but
-    ``time_s``, ``acc_horizontal``, ``v_ir`` and ``v_or`` are read as in the schema where present). The default
-    is the schema's own CSV: comma, '.', the schema's columns."""
+    ``time_s``, ``acc_horizontal``, ``v_ir`` and ``v_or`` are read as in the schema where present). ``named``:
+    the manifest's ``key`` names that column (else it is the schema's ``acc_vertical`` or the file's only column),
+    so it is read even where it steps by a constant like a time axis. The default is the schema's own CSV: comma,
+    '.', the schema's columns."""
 
     sep: str = ","
     decimal: str = "."
     key: str | None = None
+    named: bool = False
 
     def options(self) -> dict[str, Any]:
         """pandas.read_csv options beyond the schema's (none for the schema's CSV)."""

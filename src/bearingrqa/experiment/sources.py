@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from bearingrqa.experiment.schema import RecordingError, recording_format
+from bearingrqa.experiment.schema import RecordingError, named_role, recording_format
 
 
 @dataclass(frozen=True)
@@ -116,6 +116,7 @@ class Signal:
     stored_from: str = ""
     full_scale: float | None = None  # integer PCM: the value that maps to 1
     offset: float = 0.0  # unsigned PCM: the value that maps to 0
+    holds: str = ""  # what the file holds, for a refusal: "arrays: 'time' (2000,)", "1 channel"
 
 
 def signal_vector(array: np.ndarray, step_column: int | None, source: Source, key: str) -> np.ndarray:
@@ -135,17 +136,31 @@ def signal_vector(array: np.ndarray, step_column: int | None, source: Source, ke
     return squeezed
 
 
-def array_signal(values: np.ndarray, key: str, scalar: Any = None) -> Signal:
+def array_signal(values: np.ndarray, key: str, scalar: Any = None, holds: str = "") -> Signal:
     values = np.asarray(values)
-    return Signal(key, len(values), lambda lo, hi: np.asarray(values[lo:hi], dtype=float), scalar)
+    return Signal(key, len(values), lambda lo, hi: np.asarray(values[lo:hi], dtype=float), scalar, holds=holds)
 
 
-def only_signal(candidates: dict[str, tuple[int, ...]], source: Source, what: str) -> str:
-    """The one candidate (name: shape) holding more than one value: the signal of a file that needs no key."""
-    signals = [name for name, shape in candidates.items() if math.prod(shape) > 1]
+def listed_candidates(candidates: Mapping[str, tuple[int, ...] | None]) -> str:
+    """Candidates (name: shape, None where not known) as a refusal lists them: ``'time' (2000,), 'fs' ()``."""
+    return ", ".join(f"{name!r}" + ("" if shape is None else f" {shape}")
+                     for name, shape in candidates.items()) or "none"
+
+
+def only_signal(candidates: Mapping[str, tuple[int, ...] | None], source: Source, what: str, hint: str = "") -> str:
+    """The one candidate (name: shape; None: length not known, a CSV column) holding more than one value: the signal
+    of a file that needs no key. Never one named for another role (its time axis above all:
+    :data:`~bearingrqa.experiment.schema.NOT_SIGNAL_NAMES`), which only a manifest key naming it reads; ``hint``
+    is added to that refusal."""
+    signals = [name for name, shape in candidates.items() if shape is None or math.prod(shape) > 1]
+    listed = listed_candidates(candidates)
     if len(signals) == 1:
-        return signals[0]
-    listed = ", ".join(f"{name!r} {shape}" for name, shape in candidates.items()) or "none"
+        role = named_role(signals[0])
+        if role is None:
+            return signals[0]
+        raise RecordingError(source.path, f"give a key: the only {what} that could be the signal, {signals[0]!r}, is "
+                             f"named as {role}, never taken as the signal; {what}s: {listed}{hint}; key "
+                             f"{signals[0]!r} reads it as the signal all the same", "key")
     raise RecordingError(source.path, f"give a key: the file holds {len(signals)} {what}s of more than one value; "
                          f"{what}s: {listed}", "key")
 
