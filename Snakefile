@@ -3,8 +3,10 @@
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
+from snakemake.logging import logger
 
 from bearingrqa.config import ConfigError, validate_config
+from bearingrqa.runlock import guard_runs
 
 
 configfile: "config/config.yaml"
@@ -17,6 +19,10 @@ try:
     validate_config(config, Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.json")
 except ConfigError as err:
     raise WorkflowError(str(err)) from None
+
+# One real run at a time in this folder; a run killed with kill -9 is resumed by the plain command (its stale lock
+# is cleared): src/bearingrqa/runlock.py. Dry runs, --lint, --list and job invocations are not guarded.
+guard_runs(workflow, logger)
 
 
 include: "workflow/rules/common.smk"

@@ -35,7 +35,7 @@ EXPERIMENT_RULES = {"rig_bearing", "rig", "validate_batch", "validate", "prepare
                     "fig_table_4_1_window", "specification_rqa",
                     "specification_curve", "fig_specification"}
 MODEL_PAGES, EXPERIMENT_PAGES = {"model"}, {"experiment", "sensitivity", "monitoring"}
-DIRECTORY_RULES = {"prepare_batch", "rqa_batch"}  # their outputs are directory() outputs
+DIRECTORY_RULES = {"prepare_batch", "rqa_batch", "fig_claims_evidence"}  # their outputs are directory() outputs
 MEASURED = ["config/test.yaml", "config/measured.yaml"]
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "bearingrqa"
-SHARED = {"bearing", "config", "config_keys", "cube", "atomic", "logs", "_faces", "_bits", "__init__"}
+SHARED = {"bearing", "config", "config_keys", "cube", "atomic", "logs", "_faces", "_bits", "runlock", "__init__"}
 STAGES = ("model", "rqa", "experiment", "sensitivity", "robustness", "claims", "monitoring", "plots")
 # what each stage may import of the others (the shared modules are open to all)
 ALLOWED = {

@@ -1,6 +1,7 @@
 """A run killed halfway resumes with the same command (issue 23): the default workflow profile (profiles/default,
-read by Snakemake 9 when no --workflow-profile is given) reruns the incomplete jobs and needs no --unlock; the
-resumed run's NetCDF files are identical to a clean run's."""
+read by Snakemake 9 when no --workflow-profile is given) reruns the incomplete jobs, and the killed run's lock is
+recognised as stale and cleared (issue 30: no --unlock, Snakemake's lock stays on); the resumed run's NetCDF files
+are identical to a clean run's."""
 
 import os
 import shutil
@@ -15,6 +16,7 @@ import xarray as xr
 import yaml
 
 from bearingrqa.experiment.rig import recording_csv_text
+from bearingrqa.runlock import OWNER_FILE
 
 BEARINGS = ("K1", "K2", "K3", "K4")  # four batches at -j2: some always left when the first is done
 TARGETS = [f"results/windows/{b}" for b in BEARINGS]  # validate and prepare: no RQA (keeps the test short)
@@ -62,9 +64,12 @@ def test_killed_run_resumes_with_the_same_command(repo, tmp_path):
     assert run.poll() is None, "the run ended before it could be killed"
     os.killpg(run.pid, signal.SIGKILL)  # kill -9 the whole process group: Snakemake and its running jobs
     run.wait()
-    assert len(_netcdf(killed)) < 2 * len(BEARINGS) and (killed / ".snakemake" / "locks").is_dir()
+    assert len(_netcdf(killed)) < 2 * len(BEARINGS) and list((killed / ".snakemake" / "locks").glob("*.lock"))
+    assert f'"pid": {run.pid},' in (killed / OWNER_FILE).read_text()  # the killed run's lock is left behind
     resumed = subprocess.run(command, cwd=killed, capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr[-3000:]
+    assert f"cleared the stale lock of PID {run.pid} (started " in resumed.stderr
+    assert "that run is no longer running" in resumed.stderr and not (killed / OWNER_FILE).exists()
     fresh = subprocess.run(command, cwd=clean, capture_output=True, text=True, timeout=300)
     assert fresh.returncode == 0, fresh.stderr[-3000:]
     files = _netcdf(clean)

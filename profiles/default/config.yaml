@@ -3,9 +3,9 @@
 #   snakemake -j2   ... kill -9 ...   snakemake -j2   (the same command goes on where the first stopped)
 # rerun-incomplete: outputs of jobs that were running when the run died are rebuilt instead of stopping with
 #   IncompleteFilesException (the outputs of finished jobs are kept: every output is written atomically).
-# nolock: a killed run leaves its lock behind (Snakemake has no stale-lock detection), and the next run would stop
-#   with LockException until `--unlock`. The price: nothing stops two runs at once in one folder; do not start one.
+# Snakemake's lock stays on: a second run started in the same folder stops at once with one line naming the first
+#   (PID, start time, host), and the lock a killed run leaves behind is recognised and cleared by the next run,
+#   which logs it (the Snakefile's guard_runs, src/bearingrqa/runlock.py): no --unlock needed.
 # keep-going false: the first failing job stops the run (a bad recording is reported before any analysis).
 rerun-incomplete: true
-nolock: true
 keep-going: false
