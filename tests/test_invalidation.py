@@ -166,3 +166,11 @@ def test_rig_mode_keys_rerun_only_their_branch(rig_run):
 
 def test_measured_mode_model_keys_rerun_no_experiment_job(measured_run):
     _check(measured_run, MEASURED, MEASURED_MODE)
+
+
+def test_a_fragility_tolerance_reruns_the_ledger_and_no_simulation(rig_run):
+    """claims.strict / claims.lenient only re-judge the ledger's verdicts (issue 28): the claims jobs rerun, no
+    simulation (the damping scan evaluates its claims per point without them)."""
+    rules, _ = _scheduled(rig_run, ["config/test.yaml"], _nested("claims.strict.near_um", 2.0))
+    assert {"claims_model", "claims_experiment", "claims_ledger"} <= rules
+    assert not rules & {"simulate", "damping_scan_part", "rig_bearing", "model_rqa", "prepare_batch", "rqa_batch"}

@@ -104,7 +104,7 @@ rule damping_scan_part:
         recurrence=config["recurrence"],
         rqa=config["rqa"],
         robustness=pick("robustness", "damping_scan", "alpha"),
-        claims=CLAIM_PARAMS,  # every model-class claim of the ledger at each point (issue 22)
+        claims=claim_params(config, readings=False),  # the model claims at each point (issue 22), no fragility
         **RESOLVED_SEED,
     threads: 1
     resources:

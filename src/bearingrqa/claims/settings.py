@@ -78,13 +78,16 @@ class ClaimSettings:
         return np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(15_015, *tag, *key)))
 
 
-def claim_params(config: dict[str, Any]) -> dict[str, Any]:
+def claim_params(config: dict[str, Any], readings: bool = True) -> dict[str, Any]:
     """What the claims ledger reads of a config (section ``claims``, the normal class's range and the lower end of
-    C3 in µm, α, the resolved seed): the params of the claims rules, so no other key reruns them."""
+    C3 in µm, α, the resolved seed): the params of the claims rules, so no other key reruns them. Without
+    ``readings`` the strict and lenient tolerances (the ledger's fragility check) are left out: the damping scan,
+    which evaluates the claims at each law but judges no fragility, is not rerun when only they change."""
     classes = config["bearing"]["clearance_classes_um"]
     rob = config["robustness"]
     normal = classes[config["sensitivity"]["normal_class"]]
-    return {"claims": dict(config["claims"]), "normal_um": [float(v) for v in normal],
+    sec = {k: v for k, v in config["claims"].items() if readings or k not in ("strict", "lenient")}
+    return {"claims": sec, "normal_um": [float(v) for v in normal],
             "large_um": float(classes["C3"][0]) if "C3" in classes else 33.0, "alpha": float(rob["alpha"]),
             "seed": int(config["seed"] if rob.get("seed") is None else rob["seed"])}
 
