@@ -29,8 +29,8 @@ def rig_inputs(claim: Claim, data: ClaimData) -> list[str]:
     """The configured or printed rig quantities the claim's statistic reads, on the virtual rig's data (none on
     measured data, or for a claim that reads only the model's response)."""
     if claim.evidence != "experiment" or data.experiment_class == "measured":
-        return [q for q in claim.reads if q not in PROVENANCE]  # an undeclared quantity is an error below
-    return [q for q in claim.reads if PROVENANCE.get(q, "undeclared") != "model"]
+        return []
+    return [q for q in claim.reads if PROVENANCE.get(q, "undeclared") != "model"]  # undeclared: an error below
 
 
 def evidence_class(claim: Claim, data: ClaimData) -> str:
