@@ -99,19 +99,23 @@ def meets(statistic: float, relation: str, bound: float, tolerance: float = np.n
                  "<": statistic < bound - 1e-12}[relation])
 
 
-def margin(out: Outcome) -> tuple[float, float]:
-    """(absolute, relative) signed distance of the statistic from its bound, positive on the passing side; the
-    relative one is over |bound| (over the tolerance for '≈'). NaN where the outcome has no single bound."""
-    if not out.relation or np.isnan(out.statistic) or not np.isfinite(out.bound):
+def margin_of(value: float, bound: float, relation: str, tolerance: float = np.nan) -> tuple[float, float]:
+    """(absolute, relative) signed distance of ``value`` from ``bound``, positive on the passing side of
+    ``relation``; the relative one is over |bound| (over the tolerance for '≈'). NaN without a single bound."""
+    if not relation or np.isnan(value) or not np.isfinite(bound):
         return np.nan, np.nan
-    if out.relation == "≈":
-        m = out.tolerance - abs(out.statistic - out.bound)
-        scale = out.tolerance
+    if relation == "≈":
+        m, scale = tolerance - abs(value - bound), tolerance
     else:
-        m = out.statistic - out.bound if out.relation in ("≥", ">") else out.bound - out.statistic
-        scale = abs(out.bound)
+        m = value - bound if relation in ("≥", ">") else bound - value
+        scale = abs(bound)
     with np.errstate(invalid="ignore", divide="ignore"):
         return float(m), (float(m / scale) if scale > 0 else np.nan)
+
+
+def margin(out: Outcome) -> tuple[float, float]:
+    """The margin of an outcome's statistic to its criterion's bound (:func:`margin_of`)."""
+    return margin_of(out.statistic, out.bound, out.relation, out.tolerance)
 
 
 def bounded(out: Outcome, bound: float, relation: str, tolerance: float = np.nan) -> Outcome:

@@ -9,7 +9,7 @@ from dataclasses import replace
 from typing import Any
 
 from bearingrqa.claims import criteria as K
-from bearingrqa.claims.registry import Claim, ClaimData
+from bearingrqa.claims.registry import EVALUATION_ERRORS, Claim, ClaimData
 from bearingrqa.claims.settings import ClaimSettings
 
 #: Verdicts a tolerance can move (a circular, not assessed or untestable row has no verdict on its tolerance).
@@ -22,7 +22,7 @@ def judge(claim: Claim, data: ClaimData, settings: ClaimSettings) -> str:
     """The verdict of ``claim`` under ``settings`` ('not assessed' where it cannot be evaluated)."""
     try:
         return claim.evaluate(data, settings).verdict
-    except (KeyError, ValueError, IndexError, TypeError, ZeroDivisionError):
+    except EVALUATION_ERRORS:
         return K.NOT_ASSESSED
 
 

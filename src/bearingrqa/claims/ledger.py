@@ -15,7 +15,7 @@ import pandas as pd
 from bearingrqa.claims import criteria as K
 from bearingrqa.claims.catalogue import REGISTRY
 from bearingrqa.claims.fragility import flips_text, tolerance_fragility
-from bearingrqa.claims.registry import STUDY, Claim, ClaimData, unmet_need
+from bearingrqa.claims.registry import EVALUATION_ERRORS, STUDY, Claim, ClaimData, unmet_need
 from bearingrqa.claims.settings import ClaimSettings
 from bearingrqa.experiment import PROVENANCE, REAL_DATA_NEEDED
 
@@ -73,7 +73,7 @@ def evaluate(data: ClaimData, settings: ClaimSettings, ids: Iterable[str] | None
         reason = unmet_need(c, data)
         try:
             out = K.not_assessed(reason) if reason else c.evaluate(data, settings)
-        except (KeyError, ValueError, IndexError, TypeError, ZeroDivisionError) as err:  # a layout it cannot read
+        except EVALUATION_ERRORS as err:  # a layout it cannot read
             out = K.not_assessed(f"cannot be evaluated on this run's outputs ({type(err).__name__}: {err})")
         inputs = rig_inputs(c, data)
         if inputs and out.verdict != K.NOT_ASSESSED:

@@ -21,6 +21,8 @@ from bearingrqa.claims.criteria import Outcome, not_assessed
 from bearingrqa.claims.settings import ClaimSettings
 
 STUDY, BEYOND = "study", "beyond the study"
+#: What a claim's evaluation raises on outputs whose layout it cannot read: the claim is then 'not assessed'.
+EVALUATION_ERRORS = (KeyError, ValueError, IndexError, TypeError, ZeroDivisionError)
 EVIDENCE = ("model", "virtual rig", "measured", "rig input", "printed")
 
 

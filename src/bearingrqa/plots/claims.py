@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from bearingrqa.claims import VERDICT_COLOURS
+from bearingrqa.claims import VERDICT_COLOURS, margin_of
 from bearingrqa.plots.style import figure_title, new_figure
 
 GLANCE_LIMIT = 3.0  # relative margins beyond ± this are drawn at the edge, with an arrow
@@ -17,12 +17,7 @@ GLANCE_LIMIT = 3.0  # relative margins beyond ± this are drawn at the edge, wit
 
 def normalised(value: float, bound: float, relation: str, tolerance: float = np.nan) -> float:
     """A value of a claim's statistic as its relative margin to the bound (positive on the passing side)."""
-    if not (np.isfinite(value) and np.isfinite(bound)) or not relation:
-        return np.nan
-    if relation == "≈":
-        return (tolerance - abs(value - bound)) / tolerance if tolerance > 0 else np.nan
-    scale = abs(bound) if bound != 0 else 1.0
-    return (value - bound) / scale if relation in ("≥", ">") else (bound - value) / scale
+    return margin_of(value, bound, relation, tolerance)[1]
 
 
 def claims_glance_figure(records: dict[str, dict[str, Any]], alpha: float = 0.05):
