@@ -36,6 +36,8 @@ model:
     outer_amplitude_um: 0.28         # U_o
     outer_count: 19                  # N_o
     outer_phase_rad: 0.0
+    angle: contact                   # contact: at the balls' contact angles (SPEC §2) | printed: Eqs 5.7-5.8 at
+                                     # the fixed ψ₀ (each ball a constant offset; a reading of the model family)
   eccentricity:                      # rotating unbalance e [Table 7.2]; linear interpolation between speeds
     speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
     values_um: [0.35, 0.80, 0.71, 0.59, 0.65]
@@ -162,23 +164,35 @@ robustness:
     ric_um: [8.0, 16.0, 25.0, 32.0, 40.0, 48.0]  # nominal clearances, µm (fit (b): the middle 4)
     mounted_ric_sd_um: 1.0           # mounting scatter of each recording's clearance, µm (SPEC §13 reference)
     draws: 2000                      # Monte Carlo draws of the whole printed table under noise
-  damping_scan:                      # grid over the damping law c = c0 (1 - k_ric RIC/ric_ref) (1 + k_f ...)
-    c0_Ns_per_m: [100.0, 300.0, 900.0]  # c0, N·s/m (the model's default 300 is an assumption, SPEC §2)
-    k_ric: [0.0, 0.5, 0.9]           # slope of the damping over the clearance (1); c must stay >= 0
-    force_y_N: []                    # optional axis: vertical load F_y, N; [] => model.force_y_N only
-    waviness_scale: []               # optional axis: factor on both waviness amplitudes; [] => 1 only
+  model_family:                      # issue 29, SPEC §17 (docs/model.md): every model claim of the ledger at every
+                                     # point of a Morris design (SALib) over the model's plausible readings.
+    readings:                        # structural reading: Morris trajectories r (r (k + 1) points over its k
+                                     # inputs; 0: its default point only). Each reading's default point is run too.
+      spec: 2                        # SPEC §2 as configured: waviness at the contact angles, damping linear in
+                                     # RIC, row 2 at model.row2_clearance_ratio
+      printed_waviness: 0            # Eqs 5.7-5.8 as printed: waviness at the fixed ψ₀ = 2πj/n of Eq 5.2
+                                     # (default: its default point; config/full.yaml: r = 6 in every reading)
+      constant_damping: 0            # damping constant in RIC (k_ric = 0; the spec design visits k_ric = 0 too)
+      row2_equal: 0                  # both rows at one clearance (row2_clearance_ratio 1.0): the claim S5
+    levels: 4                        # Morris grid levels p
+    inputs:                          # [low, high] of each continuous input (docs/model.md gives each reason)
+      c0_Ns_per_m: [100.0, 1000.0]   # damping c0, N·s/m: unprinted; the spread of ball-bearing damping
+      k_ric: [0.0, 0.9]              # damping slope over RIC: from constant to nearly vanishing at 50 µm
+      k_f: [-0.5, 0.5]               # damping slope over speed: the study gives neither size nor sign
+      mass_kg: [0.5, 2.0]            # shaft + inner ring, kg (printed 1 kg, Table 7.1)
+      force_y_N: [25.0, 100.0]       # vertical load, N (printed 50 N: "a small load" of the housing's upper half)
+      waviness_scale: [0.5, 2.0]     # factor on both printed waviness amplitudes (0.4 / 0.28 µm)
+      unbalance_scale: [0.5, 2.0]    # factor on the printed unbalance (Table 7.2)
+      stiffness_scale: [0.7, 1.3]    # factor on the printed load-deflection factor K
     speeds_hz: [10.0, 30.0, 50.0]    # shaft speeds of each point's sweep, Hz; [] => model.sweep.speeds_hz
-    ric_points: 20                   # at most this many clearances, evenly from the model sweep's grid (µm),
-                                     # when ric_um is []
     ric_um: [0.5, 2.0, 3.5, 5.5, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 22.0, 26.0, 28.0, 30.0, 32.0, 36.0, 40.0,
-             44.0, 48.0, 50.0]      # the scan's clearances (µm): chosen so every model claim can be judged at each
-                                     # law (below 5 µm for M1; 5.5/16/30/48 for M7, M8, R1; steps near 16 and 30
-                                     # for M3, M4; 0-12 µm for R9, R13), 20 values like ric_points
-    revolutions: null                # recorded revolutions (null => model.integration.revolutions); raised
-                                     # where needed to give one analysis window
-    permutations: 200                # permutations along the clearance axis per point (chance levels)
-    jobs: 2                          # scan jobs (points shared round robin); 9 points x 20 RIC x 3 speeds:
-                                     # ~ 90 s on 2 idle cores
+             44.0, 48.0, 50.0]      # the family's clearances (µm): chosen so every model claim can be judged at each
+                                     # point (below 5 µm for M1; 5.5/16/30/48 for M7, M8, R1; steps near 16 and 30
+                                     # for M3, M4; 0-12 µm for R9, R13)
+    revolutions: 1                   # recorded revolutions, raised at each speed to one analysis window (the main
+                                     # sweep records model.integration.revolutions: its Poincaré spreads read 100)
+    jobs: 2                          # family jobs (points shared round robin); 2 x 9 + 4 = 22 points x 20 RIC
+                                     # x 3 speeds: ~ 7 s per point, ~ 160 s of job time on 2 busy cores
   specifications:                    # issue 24: the specification curve of the headline (docs/robustness.md); every
                                      # combination of the values below is one specification. Default grid (small):
                                      # the 3 embeddings x both fits x both bases x mean/median = 24 specifications,

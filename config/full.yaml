@@ -25,14 +25,13 @@ model:
     ric_step_um: 0.5
     speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
 robustness:                          # issue 13: the fine damping scan (48 points x 34 RIC x 5 speeds, ≈ 1.1 core-h)
-  damping_scan:
-    c0_Ns_per_m: [50.0, 100.0, 200.0, 300.0, 450.0, 700.0, 1000.0, 1500.0]  # N·s/m
-    k_ric: [0.0, 0.2, 0.4, 0.5, 0.7, 0.9]
+  model_family:                      # issue 29: r = 6 Morris trajectories in every structural reading: 6 x 9 + 6 x 9 +
+                                     # 6 x 8 + 6 x 9 design points + 4 default points = 214 points, each a sweep of
+                                     # 20 RIC at all five speeds over model.integration.revolutions (100)
+    readings: {spec: 6, printed_waviness: 6, constant_damping: 6, row2_equal: 6}
     speeds_hz: []                    # [] => all model.sweep.speeds_hz
-    ric_points: 34                   # every 3rd clearance of the 0.5 µm sweep: 1.5 µm steps
-    ric_um: []                       # [] => ric_points evenly (the claims take the nearest clearances, issue 22)
-    permutations: 1000
-    jobs: 24                         # two points per job
+    revolutions: 100                 # the main sweep's: Poincaré spreads of 100 points, as the ledger reads
+    jobs: 24                         # ~9 points per job
   specifications:                    # issue 24: the full factorial, 3 rates and a fixed ε x 3 embeddings x 2 norms
                                      # = 24 RQAs (23 extra, each ≈ 55 core-min at 93 600 windows: ≈ 21 core-h)
                                      # x 2 fits x 2 bases x 2 aggregations = 192 specifications

@@ -23,12 +23,10 @@ robustness:                          # small nulls and a 2-point damping scan: t
   model_permutations: 200
   study_design:
     draws: 500
-  damping_scan:
-    c0_Ns_per_m: [300.0]
-    k_ric: [0.5, 0.9]
+  model_family:                      # each reading's default point only: 4 points x 5 RIC x 1 speed
+    readings: {spec: 0, printed_waviness: 0, constant_damping: 0, row2_equal: 0}
     speeds_hz: [30.0]
     ric_um: [2.0, 5.5, 16.0, 30.0, 48.0]  # the claims' orbit cases and one small clearance
-    permutations: 50
     jobs: 1
   specifications:                    # one extra RQA (the study's embedding): 16 specifications
     embedding: [estimated, study]

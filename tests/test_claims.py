@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bearingrqa.claims import REGISTRY, ClaimData, ClaimSettings, best_law_null, counts, evaluate
+from bearingrqa.claims import REGISTRY, ClaimData, ClaimSettings, best_point_null, counts, evaluate
 from bearingrqa.claims import criteria as K
 
 ALPHA = 0.05
@@ -157,18 +157,18 @@ def test_periodicity_on_noise_is_never_reproduced():
     assert _rate(verdicts, K.REPRODUCED) <= ALPHA
 
 
-# ---- the max-over-laws null ------------------------------------------------------------------------------------------
+# ---- the max-over-design null ----------------------------------------------------------------------------------------
 
 
-def test_best_law_null_is_calibrated_on_noise():
-    """Laws whose claims hold only by chance: the best law's count exceeds its 95 % band in about 5 % of runs."""
+def test_best_point_null_is_calibrated_on_noise():
+    """Points whose claims hold only by chance: the best point's count exceeds its 95 % band in about 5 % of runs."""
     rng = np.random.default_rng(11)
     exceed = []
     for _ in range(200):
         chance = rng.uniform(0.05, 0.5, 20)  # per-claim chance of meeting the criterion
-        null = rng.random((9, 20, 400)) < chance[None, :, None]  # law, claim, draw
+        null = rng.random((9, 20, 400)) < chance[None, :, None]  # point, claim, draw
         observed = (rng.random((9, 20)) < chance[None, :]).sum(axis=1).max()
-        res = best_law_null(null.astype(float), float(observed))
+        res = best_point_null(null.astype(float), float(observed))
         exceed.append(res["p"] < ALPHA)
     assert 0.005 <= np.mean(exceed) <= 0.1
 
@@ -255,9 +255,9 @@ def test_empty_run_is_not_assessed_with_reasons():
     assert isinstance(c, pd.DataFrame)
 
 
-def test_infinite_statistics_count_and_nulls_reach_the_scan():
+def test_infinite_statistics_count_and_nulls_reach_the_family():
     """A ratio that is infinite (nothing below, something above) is the most extreme case, not a missing one; and
-    every kind with a null hands its per-draw criterion to the damping-law count."""
+    every kind with a null hands its per-draw criterion to the model family's count."""
     rng = np.random.default_rng(12)
     flat_then_up = np.tile(np.r_[np.zeros(3), 1.0, 2.0, 3.0], (4, 1))  # 4 curves: flat (0), then rising
 

@@ -25,8 +25,8 @@ import yaml
 from bearingrqa.experiment import write_recording_csv
 
 MODEL_RULES = {"simulate", "model_bifurcation", "model_orbits", "model_windows", "model_rqa", "model_cube",
-               "damping_scan_part", "damping_scan", "model_significance", "fig_model_recurrence",
-               "fig_model_quantifiers", "claims_model", "claims_damping_laws", "fig_model_assumptions",
+               "model_family_part", "model_family", "model_significance", "fig_model_recurrence",
+               "fig_model_quantifiers", "claims_model", "fig_model_assumptions",
                "tables_7_1_7_2_7_8"}
 EXPERIMENT_RULES = {"rig_bearing", "rig", "validate_batch", "validate", "prepare_batch", "rqa_batch",
                     "experiment_cube", "sensitivity", "fig_quantifier_fits", "significance", "fig_robustness",
@@ -154,9 +154,9 @@ def measured_run(repo, tmp_path_factory):
 
 def test_rig_mode_keys_rerun_only_their_branch(rig_run):
     found = _check(rig_run, ["config/test.yaml"], RIG_MODE)
-    # changing the experiment's embedding reruns its windows, not the model's, nor the damping scan
+    # changing the experiment's embedding reruns its windows, not the model's, nor the model family
     rules, _ = found["embedding.mode"]
-    assert "prepare_batch" in rules and not rules & {"model_windows", "damping_scan_part"}
+    assert "prepare_batch" in rules and not rules & {"model_windows", "model_family_part"}
     assert "rig_bearing" in found["model.damping.c0_Ns_per_m"][0]  # listed honestly: the rig reads the physics
     assert "rig_bearing" not in found["model.integration.revolutions"][0]  # the rig records n_samples, not these
     # a new RQA choice of the specification curve: its RQA and the curve, not the windows nor the experiment's RQA
@@ -170,7 +170,15 @@ def test_measured_mode_model_keys_rerun_no_experiment_job(measured_run):
 
 def test_a_fragility_tolerance_reruns_the_ledger_and_no_simulation(rig_run):
     """claims.strict / claims.lenient only re-judge the ledger's verdicts (issue 28): the claims jobs rerun, no
-    simulation (the damping scan evaluates its claims per point without them)."""
+    simulation (the model family judges its claims per point without them)."""
     rules, _ = _scheduled(rig_run, ["config/test.yaml"], _nested("claims.strict.near_um", 2.0))
     assert {"claims_model", "claims_experiment", "claims_ledger"} <= rules
-    assert not rules & {"simulate", "damping_scan_part", "rig_bearing", "model_rqa", "prepare_batch", "rqa_batch"}
+    assert not rules & {"simulate", "model_family_part", "rig_bearing", "model_rqa", "prepare_batch", "rqa_batch"}
+
+
+def test_a_claims_tolerance_rejudges_the_family_and_runs_no_simulation(rig_run):
+    """A tolerance of the claims (issue 29): the model family re-judges its points from their stored evidence; no
+    simulation, no model or experiment RQA reruns."""
+    rules, _ = _scheduled(rig_run, ["config/test.yaml"], _nested("claims.closed_ratio", 0.04))
+    assert {"model_family", "claims_model", "claims_ledger"} <= rules
+    assert not rules & {"simulate", "model_family_part", "rig_bearing", "model_rqa", "prepare_batch", "rqa_batch"}

@@ -39,7 +39,7 @@ PUBLIC_FACES = {
     "sensitivity": ["analyse", "sensitivity_table", "write_tables", "SensitivitySettings", "quadratic_fits"],
     "robustness": ["RobustnessSettings", "sensitivity_significance", "permutation_null", "verdict_of",
                    "specification_curve", "model_null"],
-    "claims": ["REGISTRY", "ClaimSettings", "Outcome", "evaluate", "write_ledger", "scan", "damping_laws"],
+    "claims": ["REGISTRY", "ClaimSettings", "Outcome", "evaluate", "write_ledger", "run_points", "family_summary"],
     "monitoring": ["feature_table", "recording_features", "assess", "MonitoringSettings"],
     "plots": ["save_figure", "bifurcation_figure", "quantifier_fit_figure", "recurrence_figure"],
 }

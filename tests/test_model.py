@@ -34,9 +34,10 @@ def params(ric_um: float, speed_hz: float = 30.0) -> ModelParams:
     return ModelParams.from_config(MODEL, BEARING, ric_um, speed_hz)
 
 
-def spec_rhs_factory(ric_um: float, speed_hz: float, jit: bool = False):
+def spec_rhs_factory(ric_um: float, speed_hz: float, jit: bool = False, waviness: str = "contact"):
     """SPEC §2 written out directly from the config (numpy, sin/cos evaluated every call); ``jit`` compiles
-    the same function with numba (the DOP853 references: 5x faster runs, same right-hand side)."""
+    the same function with numba (the DOP853 references: 5x faster runs, same right-hand side). ``waviness``
+    "printed": Eqs 5.7–5.8 as printed, at each ball's fixed angle ψ₀ = 2πj/n of Eq 5.2."""
     um, mm = 1e-6, 1e-3
     n = 2 * BEARING["balls_per_row"]
     alpha = math.radians(BEARING["contact_angle_deg"])
@@ -54,12 +55,18 @@ def spec_rhs_factory(ric_um: float, speed_hz: float, jit: bool = False):
     c = (d["c0_Ns_per_m"] * (1 - d["k_ric"] * ric_um / d["ric_ref_um"])
          * (1 + d["k_f"] * (speed_hz - d["speed_ref_hz"]) / d["speed_span_hz"]))
     fx, fy = MODEL["force_x_N"], MODEL["force_y_N"]
+    psi0 = 2 * np.pi * j / n
+    printed = waviness == "printed"
 
     def rhs(t, s):
         x, y, vx, vy = s
-        psi = 2 * np.pi * j / n + w_c * t
-        w_out = u_o * np.sin(n_o * psi + ph_o)
-        w_in = u_i * np.sin(n_i * (psi - w_s * t) + ph_i)
+        psi = psi0 + w_c * t
+        if printed:
+            w_out = u_o * np.sin(n_o * psi0 + ph_o)
+            w_in = u_i * np.sin(n_i * psi0 + ph_i)
+        else:
+            w_out = u_o * np.sin(n_o * psi + ph_o)
+            w_in = u_i * np.sin(n_i * (psi - w_s * t) + ph_i)
         delta = x * np.sin(psi) + y * np.cos(psi) - c_row * np.cos(alpha) - w_in - w_out
         q = np.where(delta > 0, K * np.maximum(delta, 0.0) ** gam, 0.0)
         ax = (fx + m * e * w_s**2 * np.cos(w_s * t) - c * vx - np.sum(q * np.sin(psi))) / m
@@ -110,9 +117,9 @@ def test_step_plan_fallback_for_awkward_speed():
 # the comparison is therefore made at the configured step where the motion is regular, at a finer
 # step where it is weakly chaotic (20 µm), and over the predictability horizon where it is chaotic.
 
-def _dop853_rel_rms(ric_um, speed, res, t_end=None):
+def _dop853_rel_rms(ric_um, speed, res, t_end=None, waviness="contact"):
     t = res.dense_time if t_end is None else res.dense_time[res.dense_time <= t_end]
-    rhs, y0 = spec_rhs_factory(ric_um, speed, jit=True)
+    rhs, y0 = spec_rhs_factory(ric_um, speed, jit=True, waviness=waviness)
     ref = integrate.solve_ivp(rhs, (0.0, t[-1]), y0, method="DOP853", t_eval=t, rtol=1e-10,
                               atol=[1e-17, 1e-17, 1e-14, 1e-14])
     assert ref.success
@@ -120,12 +127,12 @@ def _dop853_rel_rms(ric_um, speed, res, t_end=None):
     return np.sqrt(np.mean((y - y_ref) ** 2)) / np.sqrt(np.mean(y_ref**2))
 
 
-def _run(ric_um, speed, steps_per_rev=None):
+def _run(ric_um, speed, steps_per_rev=None, waviness="contact"):
     max_step = MODEL["integration"]["max_step_us"] * 1e-6
     if steps_per_rev is not None:
         max_step = 1.0 / (speed * steps_per_rev) * (1 + 1e-9)
-    res = simulate(params(ric_um, speed), transient_s=0.0, revolutions=int(round(0.2 * speed)),
-                   dense_stride=1, sensor=False, max_step_s=max_step)
+    res = simulate(params(ric_um, speed).replace(waviness_angle=waviness), transient_s=0.0,
+                   revolutions=int(round(0.2 * speed)), dense_stride=1, sensor=False, max_step_s=max_step)
     assert res.dense_time[-1] == pytest.approx(0.2, abs=2 * res.plan.step_s)
     return res
 
@@ -135,6 +142,20 @@ def test_matches_dop853_regular_configured_step(ric_um):
     res = _run(ric_um, 30.0)
     assert res.plan.step_s <= MODEL["integration"]["max_step_us"] * 1e-6
     assert _dop853_rel_rms(ric_um, 30.0, res) <= 1e-4
+
+
+@pytest.mark.parametrize("ric_um", [5.0, 10.5])  # regular motion: the horizon is the whole 0.2 s
+def test_printed_waviness_matches_dop853(ric_um):
+    """The printed reading of Eqs 5.7–5.8 (issue 29): each ball's waviness fixed at its ψ₀, against the reference
+    written out here; it is a different model from SPEC's (the reference of the other reading disagrees)."""
+    res = _run(ric_um, 30.0, waviness="printed")
+    assert _dop853_rel_rms(ric_um, 30.0, res, waviness="printed") <= 1e-4
+    assert _dop853_rel_rms(ric_um, 30.0, res, waviness="contact") > 1e-3
+
+
+def test_waviness_reading_is_checked():
+    with pytest.raises(ValueError, match="model.waviness.angle"):
+        ModelParams.from_config({**MODEL, "waviness": {**MODEL["waviness"], "angle": "psi0"}}, BEARING, 5.0, 30.0)
 
 
 def test_matches_dop853_weakly_chaotic_fine_step():
@@ -231,6 +252,13 @@ def test_sensor_output_equals_resample_poly_of_dense_series():
     refx = signal.resample_poly(res.dense_var("ax"), 1, M, window=res.fir_taps)
     np.testing.assert_allclose(res.acc_horizontal[edge:-edge], refx[edge:-edge], rtol=1e-9,
                                atol=1e-9 * np.abs(refx).max())
+    # the displacements through the same filter (issue 29); the accelerations are the same bits with them
+    both = simulate(p, transient_s=0.1, revolutions=10, dense_stride=1, displacement=True)
+    np.testing.assert_array_equal(both.acc_vertical, res.acc_vertical)
+    assert res.disp_vertical.size == 0
+    for name, series in (("y", both.disp_vertical), ("x", both.disp_horizontal)):
+        ref = signal.resample_poly(res.dense_var(name), 1, M, window=res.fir_taps)
+        np.testing.assert_allclose(series[edge:-edge], ref[edge:-edge], rtol=1e-9, atol=1e-9 * np.abs(ref).max())
 
 
 def test_antialias_filter_suppresses_tones_above_nyquist():

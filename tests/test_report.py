@@ -100,9 +100,11 @@ def test_claims_ledger_and_page(built):
     assert all(f"claims_evidence/{cid}.png" in page for cid in table["id"])
     index = _text(built / "results" / "report" / "index.html")
     first = index.split('class="headline"')[1].split("</p>")[0]
-    assert "damping laws" in first and "chance alone" in first and "robust" in first
-    laws = json.loads(_text(built / "results" / "claims" / "damping_laws.json"))
-    assert laws["laws"] == 2 and 0 <= laws["best_holding"] <= len(laws["claims"]) and 0 < laws["p_best"] <= 1
+    assert "best plausible model" in first and "chance alone" in first and "robust" in first
+    family = json.loads(_text(built / "results" / "claims" / "model_family.json"))
+    assert family["points"] == 4 and 0 <= family["best_holding"] <= len(family["claims"]) and 0 < family["p_best"] <= 1
+    assert set(family["readings"]) == {"spec", "printed_waviness", "constant_damping", "row2_equal"}
+    assert "The model claims across the model family" in page and "claims_model_family" in page
 
 
 def test_every_printed_statistic_reads_as_its_verdict(built):

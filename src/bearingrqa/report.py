@@ -202,29 +202,49 @@ def ledger_summary_html(ledger: dict) -> str:
             f"{shared_rows}</table><h3>Beyond the study (counted apart)</h3><p>{html.escape(beyond_text)}</p>")
 
 
-def laws_sentence(laws: dict) -> str:
-    """The damping-law result in one plain sentence (the index's and the claims page's first line)."""
-    return (f"The best of the {laws['laws']} damping laws of the scan holds {laws['best_holding']} of the "
-            f"{len(laws['claims'])} model claims; chance alone, at the best of {laws['laws']} laws, gives "
-            f"{laws['null_best_mean']:.1f} (95 % band {laws['null_best_low']:.0f}–{laws['null_best_high']:.0f}, "
-            f"p = {laws['p_best']:.3g}).")
+def family_sentence(family: dict) -> str:
+    """The model family's result in one plain sentence (the index's and the claims page's first line)."""
+    return (f"The best plausible model of the family holds {family['best_holding']} of the "
+            f"{len(family['claims'])} model claims; chance alone, at the best of {family['points']} points, gives "
+            f"{family['null_best_mean']:.1f} (95 % band {family['null_best_low']:.0f}–"
+            f"{family['null_best_high']:.0f}, p = {family['p_best']:.3g}).")
 
 
-def laws_html(laws: dict) -> str:
-    """The claims across damping laws in one paragraph."""
-    law = ", ".join(f"{k} = {v:g}" for k, v in laws["best_law"].items())
-    return (f"<p class=\"laws\">Of the {len(laws['claims'])} model-class claims, between "
-            f"{laws['holding_range'][0]} and "
-            f"{laws['holding_range'][1]} hold at the {laws['laws']} damping laws of the scan. The best law ({law}) "
-            f"gives {laws['best_holding']} holding ({laws['best_reproduced']} beyond chance); chance alone, at the "
-            f"best of {laws['laws']} laws, gives {laws['null_best_mean']:.1f} (95 % band "
-            f"{laws['null_best_low']:.0f}–{laws['null_best_high']:.0f}), p = {laws['p_best']:.3g}.</p>")
+def family_html(family: dict) -> str:
+    """The model family in a paragraph and a table: the best point, each reading's default point and the verdicts
+    it changes against SPEC's reading, and the inputs that decide most claims."""
+    import html
+
+    inputs = ", ".join(f"{k} = {v:.3g}" for k, v in family["best_inputs"].items())
+    beyond = ("beyond" if family["beyond_null"] else "within")
+    rows = "".join(
+        f"<tr><td>{html.escape(name)}</td><td>{r['trajectories']}</td><td>{r['points']}</td>"
+        f"<td>{r['default_holding']} ({r['default_reproduced']} beyond chance)</td>"
+        f"<td>{r['holding_range'][0]}–{r['holding_range'][1]}</td><td><small>"
+        + (html.escape("; ".join(f"{c['claim']}: {c['spec']} → {c['reading']}" for c in r["verdicts_changed"]))
+           or ("—" if name == "spec" else "none")) + "</small></td></tr>"
+        for name, r in family["readings"].items())
+    decide = ", ".join(f"{d['input']} ({d['claims']})" for d in family["deciding_inputs"][:3]) or "none"
+    return (f"<p class=\"family\">Of the {len(family['claims'])} model-class claims, between "
+            f"{family['holding_range'][0]} and {family['holding_range'][1]} hold at the {family['points']} points of "
+            f"the model family. The best point (reading {html.escape(family['best_reading'])}: {html.escape(inputs)}) "
+            f"holds {family['best_holding']} ({family['best_reproduced']} beyond chance), {beyond} the max-over-design "
+            f"null: chance alone, at the best of {family['points']} points, gives {family['null_best_mean']:.1f} "
+            f"(95 % band {family['null_best_low']:.0f}–{family['null_best_high']:.0f}), p = {family['p_best']:.3g}. "
+            f"The inputs that decide most claims (largest Morris μ* of the margin, reading spec): {decide}. "
+            + ("Its count is beyond chance: <code>snakemake -j2 calibrated</code> runs the full sweep and model RQA "
+               "at that point and puts its ledger beside the default's (results/claims/calibrated.md)."
+               if family["beyond_null"] else "Its count is within chance, so no calibrated model is run.")
+            + "</p>"
+            "<table class=\"family\"><tr><th>reading</th><th>Morris trajectories</th><th>points</th>"
+            "<th>default point: claims holding</th><th>holding over its points</th>"
+            f"<th>verdicts changed at the default point against SPEC's</th></tr>{rows}</table>")
 
 
-def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Path,
+def claims_page_html(ledger: dict, family: dict, figures: list[Path], page_dir: Path,
                      evidence_dir: Path | None = None) -> str:
     """The claims page: the claims at a glance, the counts (per evidence class, robust and fragile, per independent
-    finding, beyond the study), the damping-law summary, and one table grouped by thesis section whose rows link to
+    finding, beyond the study), the model family, and one table grouped by thesis section whose rows link to
     the report page that shows each claim, to the claim's own evidence figure (``evidence_dir``/{id}.png) and to the
     study's figure it reproduces."""
     import html
@@ -286,7 +306,7 @@ def claims_page_html(ledger: dict, laws: dict, figures: list[Path], page_dir: Pa
 <style>{PAGE_STYLE}</style></head><body>
 <h1>The study's claims, each a computed verdict (SPEC §15)</h1>
 <p class="data-source">{data_source_words(ledger.get('data_source', '?'))}</p>
-<p class="headline">{laws_sentence(laws)} {robust} of the {computed} computed verdicts are robust to halving and
+<p class="headline">{family_sentence(family)} {robust} of the {computed} computed verdicts are robust to halving and
 doubling every tolerance.</p>
 <h2>The claims at a glance</h2>{thumb('claims_at_a_glance', 700)}
 <p>Every checkable statement of the study's chapters 7 and 8 is one entry: its criterion (tolerances from the
@@ -303,7 +323,8 @@ is <i>circular</i>. Report pages: <a href="index.html">index</a>, <a href="model
 <a href="monitoring.html">monitoring</a>, <a href="robustness.html">robustness</a>.</p>
 <h2>Counts (the study's claims)</h2>{counts_html(ledger.get('counts', {}))}
 {ledger_summary_html(ledger)}
-<h2>The model claims across damping laws</h2>{laws_html(laws)}{thumb('claims_damping_laws')}
+<h2>The model claims across the model family</h2>{family_html(family)}{thumb('claims_model_family', 600)}
+{thumb('claims_model_family_morris', 600)}
 <h2>The ledger</h2>
 <table><tr><th>id</th><th>claim (paraphrased)</th><th>evidence</th><th>criterion</th><th>statistic</th>
 <th>chance level</th><th>p / interval</th><th>margin</th><th>robustness</th><th>verdict</th>

@@ -25,6 +25,9 @@ dependencies:
       - pyyaml==6.0.3
       - tqdm==4.70.1
       - tabulate==0.10.0
+      - SALib==1.6.0
+      - multiprocess==0.70.19
+      - dill==0.4.1
       - jinja2==3.1.6
       - pytest==9.2.0
       - pytest-xdist==3.8.0

@@ -6,7 +6,7 @@
 # Needs: ENV, DATA_SOURCE (common.smk); MODEL_BIF_FIGS, MODEL_ORBIT_FIGS, MODEL_FFT_FIGS (model.smk);
 # rules.sensitivity and rules.fig_quantifier_fits (sensitivity.smk); the figure rules of figures.smk;
 # rules.monitoring_table, rules.monitoring_models, rules.fig_monitoring (monitoring.smk); the rules, ROB_CHANCE and
-# ROB_SCAN_FIGURES of robustness.smk.
+# the model family of claims.smk.
 # Include after those files.
 
 REPORT_NOTEBOOKS = ["model", "experiment", "sensitivity", "monitoring", "robustness"]
@@ -62,11 +62,8 @@ REPORT_INPUTS = {
         "study_summary": str(rules.significance.output.study_summary),
         "chance": [str(p) for p in ROB_CHANCE.values()],
         "model_table": str(rules.model_significance.output.table),
-        "scan": str(rules.damping_scan.output.nc),
-        "scan_table": str(rules.damping_scan.output.table),
         "fig_null": str(rules.fig_robustness.output.null_png),
         "fig_effect": str(rules.fig_robustness.output.eta_png),
-        "fig_scan": [f for f in ROB_SCAN_FIGURES if f.endswith(".png")],
         "specifications": str(rules.specification_curve.output.csv),  # issue 24 (specification.smk)
         "specifications_summary": str(rules.specification_curve.output.summary),
         "fig_specifications": str(rules.fig_specification.output.png),
@@ -121,13 +118,14 @@ rule report_notebook:
 # Thumbnails of the figures that carry each claim's evidence: every PNG the report pages show.
 CLAIM_FIGURES = sorted({p for paths in REPORT_INPUTS.values() for v in paths.values()
                         for p in ([v] if isinstance(v, str) else v) if str(p).endswith(".png")}
-                       | {str(rules.claims_damping_laws.output.png), str(rules.claims_ledger.output.glance)})
+                       | {str(rules.model_family.output.png), str(rules.model_family.output.morris_png),
+                          str(rules.claims_ledger.output.glance)})
 
 
 rule claims_page:
     input:
         ledger=rules.claims_ledger.output.json,
-        laws=rules.claims_damping_laws.output.json,
+        family=rules.model_family.output.json,
         figures=CLAIM_FIGURES,
         evidence=rules.fig_claims_evidence.output[0],
     output:
@@ -151,7 +149,7 @@ rule claims:
     input:
         rules.claims_ledger.output,
         rules.fig_claims_evidence.output,
-        rules.claims_damping_laws.output,
+        rules.model_family.output,
         rules.claims_page.output,
 
 
@@ -160,7 +158,7 @@ rule report_index:
         html=expand(f"{REPORT_DIR}/{{page}}.html", page=REPORT_PAGES),
         findings=expand(f"{REPORT_DIR}/{{notebook}}_findings.json", notebook=REPORT_NOTEBOOKS),
         ledger=rules.claims_ledger.output.json,  # every verdict (claims.smk)
-        laws=rules.claims_damping_laws.output.json,
+        family=rules.model_family.output.json,
         glance=rules.claims_ledger.output.glance,
     output:
         report(f"{REPORT_DIR}/index.html", caption="../report/index.rst", category="Report", labels={"page": "index"}),

@@ -3,29 +3,21 @@
 #                       the Table 7.10 analogues; the study's printed Table 7.10 against its design's chance; the
 #                       chance levels of the experiment and sensitivity pages' verdicts
 #   model_significance  chance levels of the model page's three verdicts (permutation along the clearance axis)
-#   damping_scan_part   the damping-law scan, `robustness.damping_scan.jobs` jobs; damping_scan gathers it into
-#                       the table and the phase diagrams
 #   fig_robustness      the null and effect-size figures
 # Target: `snakemake -j2 robustness`. Needs ENV (common.smk). Fewer than 3 clearances or 2 bearings: the files
 # are written and say "not assessed" and why.
 
-from bearingrqa.claims import DampingScanSettings, claim_params
+from bearingrqa.claims import claim_params
 from bearingrqa.robustness import RobustnessSettings
 from bearingrqa.config import ConfigError
-from bearingrqa.plots import FIGURE_STEMS as ROB_SCAN_STEMS
 
 ROB_DIR = "results/robustness"
 try:  # cross-key checks of the section (the schema checked each key): stop before any job, naming the key
     RobustnessSettings.from_config(config)
-    ROB_SCAN = DampingScanSettings.from_config(config)
 except ConfigError as err:
     raise WorkflowError(str(err)) from None
-ROB_SCAN_PARTS = list(range(ROB_SCAN.n_parts()))
-CLAIM_PARAMS = claim_params(config)  # what the claims ledger reads (the scan evaluates its model claims per point)
-ROB_SCAN_FIGURES = [f"results/figures/{stem}.{ext}" for stem in ROB_SCAN_STEMS.values() for ext in ("png", "pdf")]
+CLAIM_PARAMS = claim_params(config)  # what the claims ledger reads (the model family judges its claims per point)
 ROB_CHANCE = {page: f"{ROB_DIR}/chance_{page}.json" for page in ("model", "experiment", "sensitivity")}
-# seconds of one scan point: ~0.3 s per (RIC, speed) case at 100 revolutions, x3 margin
-ROB_POINT_S = 0.9 * len(ROB_SCAN.ric_um) * len(ROB_SCAN.speeds_hz) * max(1.0, ROB_SCAN.revolutions / 100)
 
 
 rule significance:
@@ -49,7 +41,7 @@ rule significance:
     params:
         sensitivity=config["sensitivity"],
         clearance_classes=config["bearing"]["clearance_classes_um"],
-        robustness={k: v for k, v in config["robustness"].items() if k != "damping_scan"},
+        robustness={k: v for k, v in config["robustness"].items() if k != "model_family"},
         **RESOLVED_SEED,
     threads: 1
     resources:
@@ -91,62 +83,6 @@ rule model_significance:
         "../scripts/robustness_model.py"
 
 
-rule damping_scan_part:
-    output:
-        f"{ROB_DIR}/damping_scan/part{{part}}.nc",
-    wildcard_constraints:
-        part="[0-9]+",
-    params:  # everything a point's sweep reads (the main model branch's keys): a change reruns the scan
-        model={k: v for k, v in config["model"].items() if k != "orbits"},
-        bearing=BEARING_GEOMETRY,
-        **CONDITIONING,
-        embedding=MODEL_EMBEDDING,
-        recurrence=config["recurrence"],
-        rqa=config["rqa"],
-        robustness=pick("robustness", "damping_scan", "alpha"),
-        claims=claim_params(config, readings=False),  # the model claims at each point (issue 22), no fragility
-        **RESOLVED_SEED,
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=lambda wc: 5 + int(ROB_POINT_S * len(ROB_SCAN.part(int(wc.part))) / 60),
-    benchmark:
-        "results/benchmarks/damping_scan/part{part}.tsv"
-    log:
-        "logs/robustness/damping_scan_part{part}.log",
-    conda:
-        ENV
-    script:
-        "../scripts/damping_scan_part.py"
-
-
-rule damping_scan:
-    input:
-        expand(f"{ROB_DIR}/damping_scan/part{{part}}.nc", part=ROB_SCAN_PARTS),
-    params:  # the default point marked on the phase diagrams
-        damping=config["model"]["damping"],
-        force_y_N=config["model"]["force_y_N"],
-    output:
-        nc=f"{ROB_DIR}/damping_scan.nc",
-        table=report("results/tables/robustness_damping_scan.csv", caption="../report/robustness_scan.rst",
-                     category="Robustness", subcategory="Damping-law scan"),
-        md="results/tables/robustness_damping_scan.md",
-        figures=[report(f, caption="../report/robustness_scan.rst", category="Robustness",
-                        subcategory="Damping-law scan") if f.endswith(".png") else f for f in ROB_SCAN_FIGURES],
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=10,
-    benchmark:
-        "results/benchmarks/damping_scan.tsv"
-    log:
-        "logs/robustness/damping_scan.log",
-    conda:
-        ENV
-    script:
-        "../scripts/damping_scan.py"
-
-
 rule fig_robustness:
     input:
         nc=rules.significance.output.nc,
@@ -176,7 +112,6 @@ rule robustness:
     input:
         rules.significance.output,
         rules.model_significance.output,
-        rules.damping_scan.output,
         rules.fig_robustness.output,
         # the specification curve (specification.smk, included after this file: its files by name)
         f"{ROB_DIR}/specifications.csv",

@@ -1,5 +1,5 @@
 """Rule claims_ledger: the claims ledger (SPEC §15): the claims of both branches (rules claims_model,
-claims_experiment) merged with those that need both or the damping scan (scope ``cross``: E4, S3–S7), evaluated here
+claims_experiment) merged with those that need both or the model family (scope ``cross``: E4, S3–S7), evaluated here
 with the same per-claim streams: results/claims/claims.csv (one row per claim: id, section, evidence, criterion,
 statistic, chance, p_or_interval, verdict, robustness, margin, …), .md (the counts, the groups of shared statistics,
 then the claims by thesis section) and .json (every number); the claims at a glance
@@ -28,7 +28,7 @@ log = setup_rule_logging(snakemake.log[0], "claims_ledger")
 settings = ClaimSettings.from_params(snakemake.params.claims)
 inp = snakemake.input
 data = ClaimData(model=read_cube(inp.evidence), experiment=read_cube(inp.cube), features=pd.read_csv(inp.features),
-                 scan=read_cube(inp.scan), data_source=snakemake.params.data_source)
+                 family=read_cube(inp.family), data_source=snakemake.params.data_source)
 table, outcomes = evaluate(data, settings, [cid for cid, c in REGISTRY.items() if c.scope == "cross"],
                            judge_fragility=True)
 records = merge_records(*(load_ledger(p)["claims"] for p in inp.scopes), ledger_records(table, outcomes))

@@ -1,6 +1,6 @@
 """Rule report_index: results/report/index.html, linking the report pages and listing the claims ledger's verdicts
 (rule claims_ledger, the one home of every verdict): the counts per verdict and per evidence class, the claims each
-page shows, and the claims across damping laws."""
+page shows, and the claims across the model family."""
 
 import html
 import json
@@ -14,8 +14,8 @@ from bearingrqa.report import (
     PAGE_STYLE,
     counts_html,
     data_source_words,
-    laws_html,
-    laws_sentence,
+    family_html,
+    family_sentence,
     ledger_summary_html,
     robust_share,
 )
@@ -26,7 +26,7 @@ TITLES = {"model": "Model: bifurcation, orbits, RQA against the clearance (Figs 
                         "Tables 4.1, 7.9)",
           "sensitivity": "Sensitivity of the quantifiers to the clearance (Table 7.10)",
           "monitoring": "Clearance monitoring: the clearance of unseen bearings from RQA and classical indicators",
-          "robustness": "Robustness: the findings against chance, uncertainty and the damping law (issue 13)",
+          "robustness": "Robustness: the findings against chance and their uncertainty (issue 13)",
           "claims": "The study's claims: every checkable statement with its criterion, chance level and verdict "
                     "(SPEC §15)"}
 out = Path(snakemake.output[0])
@@ -42,7 +42,7 @@ if statement is None:
     statement = data_source_words(str(source))
 
 ledger = load_ledger(snakemake.input.ledger)
-laws = json.loads(Path(snakemake.input.laws).read_text())
+family = json.loads(Path(snakemake.input.family).read_text())
 claims = ledger["claims"]
 rows, counts = [], {k: 0 for k in LEDGER_VERDICTS}
 for name in snakemake.params.notebooks:
@@ -76,7 +76,7 @@ page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>bearing-rqa report</title>
 <style>{PAGE_STYLE}</style></head><body>
 <h1>bearing-rqa: radial internal clearance and recurrence quantification analysis</h1>
-<p class="headline"><b>{laws_sentence(laws)}</b> {robust} of the {computed} computed verdicts on the study's claims
+<p class="headline"><b>{family_sentence(family)}</b> {robust} of the {computed} computed verdicts on the study's claims
 ({100 * robust / max(computed, 1):.0f} %) are robust to halving and doubling every tolerance.</p>
 <p class="data-source">{statement}</p>
 <h2>Report pages</h2><ul>{links}</ul>
@@ -88,7 +88,7 @@ bearings; <i>rig input</i>: the claim reads what the rig was given, so its verdi
 <a href="{html.escape(glance)}"><img src="{html.escape(glance)}" width="640" alt="the claims at a glance"></a>
 {counts_html(ledger.get("counts", {}))}
 {ledger_summary_html(ledger)}
-<h3>Across damping laws</h3>{laws_html(laws)}
+<h3>Across the model family</h3>{family_html(family)}
 <h2>The claims the pages show</h2>
 <p>{summary}. A claim whose criterion holds is <i>reproduced</i> only if its statistic is beyond what chance alone
 gives (one-sided p &lt; α, from permutations of the clearance labels, a noise simulation or an exact count);

@@ -1,11 +1,18 @@
 """The model's evidence for the claims ledger: one small dataset per model run (the main sweep, or one point of the
-damping-law scan), so every model-class claim is evaluated the same way on both.
+model family), so every model-class claim is evaluated the same way on both.
 
 Dims ``speed`` (Hz), ``ric`` (µm), ``revolution``, ``quantifier``, ``window``, ``draw``. Variables: the Poincaré
 points of ÿ and ẍ (m/s², at the integration rate) and their spread (max − min); of the sensor series (anti-aliased,
 1562.5 Hz) the peak-to-peak range and the RMS, and of ÿ (what the orbit claim M7 reads) the spread once per
 revolution (the section of the series itself) and of as many values at random instants (the periodicity null,
 ``draw``); the damping used (N·s/m) and the model RQA (quantifier, speed, ric, window).
+
+The displacement response (issue 29: the orbit and spectrum claims M7, M7b and M8 read what the study's text
+describes, the elastic deformations): the Poincaré points of x and y (µm, exact state samples once per revolution),
+the orbit's closure (the larger of the x and y Poincaré spreads relative to the orbit's larger peak-to-peak extent)
+with its random-instant null, the standard deviation of x and y about their means (µm) and the amplitudes of the
+main harmonics of the vertical displacement spectrum (µm; line ``harmonic``: 1× shaft, the ball pass Z f_c of one
+row and 2Z f_c of both staggered rows).
 """
 
 from __future__ import annotations
@@ -41,6 +48,51 @@ def random_spread(time_s: np.ndarray, series: np.ndarray, n_points: int, n_draws
     return (values.max(-1) - values.min(-1)).T
 
 
+HARMONICS = ("1x shaft", "Z fc", "2Z fc")  # the displacement spectrum's main lines (harmonic_y)
+
+
+def harmonic_frequencies(speed_hz: float, cage_rad_s: float, balls: int) -> np.ndarray:
+    """The frequencies (Hz) of :data:`HARMONICS`: f_s, Z f_c and 2Z f_c with Z = ``balls`` // 2 balls per row."""
+    fc = cage_rad_s / (2.0 * np.pi)
+    return np.array([speed_hz, balls // 2 * fc, balls * fc])
+
+
+def line_amplitudes(time_s: np.ndarray, series: np.ndarray, freqs_hz: np.ndarray) -> np.ndarray:
+    """Amplitude of each line (ric, line) of each mean-removed series (ric, time): the least-squares sinusoid at
+    that exact frequency, so no window or bin is involved (units of the series)."""
+    x = series - series.mean(-1, keepdims=True)
+    out = np.empty((series.shape[0], freqs_hz.size))
+    for k, f in enumerate(freqs_hz):
+        w = 2.0 * np.pi * f * time_s
+        basis = np.stack([np.cos(w), np.sin(w)], axis=1)  # time, 2
+        coef, *_ = np.linalg.lstsq(basis, x.T, rcond=None)  # 2, ric
+        out[:, k] = np.hypot(coef[0], coef[1])
+    return out
+
+
+def _displacement(s: xr.Dataset, nrev: int, n_draws: int, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """The displacement evidence of one simulation cube (see the module docstring), NaN where it has none."""
+    n_ric = s.sizes["ric"]
+    px = s["poincare_x"].values[:, :nrev] * 1e6
+    py = s["poincare_y"].values[:, :nrev] * 1e6
+    out = {"poincare_x": px, "poincare_y": py}
+    if "disp_vertical" not in s:
+        nan = np.full(n_ric, np.nan)
+        return out | {"closure_xy": nan, "extent_xy": nan, "random_closure_xy": np.full((n_draws, n_ric), np.nan),
+                      "std_x": nan, "std_y": nan, "harmonic_y": np.full((n_ric, len(HARMONICS)), np.nan)}
+    time_s = s["time"].values
+    x, y = s["disp_horizontal"].values * 1e6, s["disp_vertical"].values * 1e6
+    extent = np.maximum(x.max(-1) - x.min(-1), y.max(-1) - y.min(-1))
+    closure = np.maximum(poincare_spread(px), poincare_spread(py))
+    instants = rng.uniform(time_s[0], time_s[-1], (n_draws, nrev))
+    rx, ry = _at(time_s, x, instants), _at(time_s, y, instants)  # ric, draw, point
+    random_closure = np.maximum(rx.max(-1) - rx.min(-1), ry.max(-1) - ry.min(-1)).T
+    freqs = harmonic_frequencies(float(s.attrs["speed_hz"]), float(s.attrs["model_omega_c_rad_s"]),
+                                 int(s.attrs["model_n_balls"]))
+    return out | {"closure_xy": closure, "extent_xy": extent, "random_closure_xy": random_closure,
+                  "std_x": x.std(-1), "std_y": y.std(-1), "harmonic_y": line_amplitudes(time_s, y, freqs)}
+
+
 def model_evidence(sims: Sequence[xr.Dataset], rqa: xr.Dataset | None, n_draws: int,
                    rng: np.random.Generator, quantifiers: Sequence[str] = MINIMA_QUANTIFIERS) -> xr.Dataset:
     """The evidence dataset of simulation cubes (one per speed: ``simulate_sweep``, dims ric, time, revolution)
@@ -50,7 +102,9 @@ def model_evidence(sims: Sequence[xr.Dataset], rqa: xr.Dataset | None, n_draws: 
     rics = sims[0]["ric"].values.astype(float)
     nrev = min(s.sizes["revolution"] for s in sims)
     out: dict[str, list] = {k: [] for k in ("poincare_ay", "poincare_ax", "range_ay", "range_ax", "rms_ay", "rms_ax",
-                                            "random_spread_ay", "section_spread_ay", "damping")}
+                                            "random_spread_ay", "section_spread_ay", "damping", "poincare_x",
+                                            "poincare_y", "closure_xy", "extent_xy", "random_closure_xy", "std_x",
+                                            "std_y", "harmonic_y")}
     for s in sims:
         if not np.allclose(s["ric"].values, rics):
             raise ValueError("simulation cubes have different RIC grids")
@@ -64,7 +118,11 @@ def model_evidence(sims: Sequence[xr.Dataset], rqa: xr.Dataset | None, n_draws: 
         out["section_spread_ay"].append(spread)
         out["random_spread_ay"].append(random_spread(time_s, series, n_points, n_draws, rng))
         out["damping"].append(s["damping"].values)
+    for s in sims:  # after the accelerations' draws, so those are the same with or without displacement
+        for key, value in _displacement(s, nrev, n_draws, rng).items():
+            out[key].append(value)
     st = {k: np.stack(v, axis=1 if k.startswith("random") else 0) for k, v in out.items()}
+    um = {"units": "um"}
     acc = {"units": "m/s2"}
     ds = xr.Dataset(
         {
@@ -83,9 +141,21 @@ def model_evidence(sims: Sequence[xr.Dataset], rqa: xr.Dataset | None, n_draws: 
             "random_spread_ay": (("draw", "speed", "ric"), st["random_spread_ay"],
                                  {"units": "m/s2", "long_name": "spread of ÿ at as many random instants"}),
             "damping": (("speed", "ric"), st["damping"], {"units": "N s/m", "long_name": "damping c_x = c_y"}),
+            "poincare_x": (("speed", "ric", "revolution"), st["poincare_x"], um),
+            "poincare_y": (("speed", "ric", "revolution"), st["poincare_y"], um),
+            "closure_xy": (("speed", "ric"), st["closure_xy"],
+                           {"units": "um", "long_name": "larger of the x and y Poincaré spreads of the orbit"}),
+            "extent_xy": (("speed", "ric"), st["extent_xy"],
+                          {"units": "um", "long_name": "larger of the orbit's x and y peak-to-peak extents"}),
+            "random_closure_xy": (("draw", "speed", "ric"), st["random_closure_xy"],
+                                  {"units": "um", "long_name": "closure_xy of as many random instants"}),
+            "std_x": (("speed", "ric"), st["std_x"], {"units": "um", "long_name": "std of x about its mean"}),
+            "std_y": (("speed", "ric"), st["std_y"], {"units": "um", "long_name": "std of y about its mean"}),
+            "harmonic_y": (("speed", "ric", "harmonic"), st["harmonic_y"],
+                           {"units": "um", "long_name": "amplitude of the displacement spectrum's main lines"}),
         },
         coords={"speed": ("speed", speeds, {"units": "Hz"}), "ric": ("ric", rics, {"units": "um"}),
-                "revolution": np.arange(nrev), "draw": np.arange(n_draws)},
+                "revolution": np.arange(nrev), "draw": np.arange(n_draws), "harmonic": list(HARMONICS)},
     )
     if rqa is not None:
         quants = [q for q in quantifiers if q in rqa]

@@ -1,5 +1,5 @@
 """The claims of §7.2, the model's response (M1–M8): the Poincaré spread over clearance and speed, the orbits
-and spectra at 30 Hz. They read only :func:`bearingrqa.claims.evidence.model_evidence`, so the damping-law scan
+and spectra at 30 Hz. They read only :func:`bearingrqa.claims.evidence.model_evidence`, so the model family
 evaluates them at every law exactly as on the main sweep.
 """
 
@@ -122,40 +122,89 @@ def _m6(d: ClaimData, s: ClaimSettings) -> Outcome:
     return K.trend(ev["speed"].values, rel, -1, s.min_rho, s.permutations, s.rng("M6"), s.alpha, "clearances")
 
 
+ORBITS = "the orbits and spectra at 30 Hz, in displacement and in acceleration (M7, M7b, M8)"
+
+
 @claim("M7", "7.2", "At 30 Hz the orbits at 5.5, 16, 30 and 48 µm are closed: the response is periodic.", "model",
        "periodicity",
+       "at each case, the orbit's closure in displacement: the larger of the x and y spreads of its once-per-"
+       "revolution Poincaré points ≤ {closed_ratio} × the orbit's larger peak-to-peak extent; the largest ratio is "
+       "judged; null: as many instants at random", MODEL_OUT, figure="fig7_07_", needs=("model",), group=ORBITS,
+       reading="displacement: the orbit x–y of line 1039 (M7acc: the acceleration ÿ)")
+def _m7(d: ClaimData, s: ClaimSettings) -> Outcome:
+    return _periodic(d, s, ("closure_xy", "extent_xy", "random_closure_xy"), "orbits")
+
+
+def _periodic(d: ClaimData, s: ClaimSettings, names: tuple[str, str, str], what: str) -> Outcome:
+    """M7's criterion on the evidence variables ``names`` (spread once per revolution, extent, random-instant
+    spreads) at the four orbit cases."""
+    ev = d.model
+    js, ri, words = _orbit_cases(ev)
+    spread, extent, null = (ev[n].values for n in names)
+    return K.periodicity(spread[js, ri], extent[js, ri], null[:, js, ri], s.closed_ratio, s.alpha, f"{what} ({words})")
+
+
+@claim("M7acc", "7.2", "At 30 Hz the acceleration at 5.5, 16, 30 and 48 µm repeats each revolution (periodic).",
+       "model", "periodicity",
        "at each case, the spread of the sensor series ÿ sampled once per revolution ≤ {closed_ratio} × its "
        "peak-to-peak range (a closed orbit repeats each revolution); the largest ratio is judged; null: as many "
-       "values at random instants", MODEL_OUT, figure="fig7_09_", needs=("model",))
-def _m7(d: ClaimData, s: ClaimSettings) -> Outcome:
-    ev = d.model
-    js, ri, words = _orbit_cases(ev)
-    out = K.periodicity(ev["section_spread_ay"].values[js, ri], ev["range_ay"].values[js, ri],
-                        ev["random_spread_ay"].values[:, js, ri], s.closed_ratio, s.alpha, f"cases ({words})")
-    return out
+       "values at random instants", MODEL_OUT, figure="fig7_09_", needs=("model",), group=ORBITS,
+       reading="acceleration: the sensor's quantity (M7: the displacement orbit the text describes)")
+def _m7acc(d: ClaimData, s: ClaimSettings) -> Outcome:
+    return _periodic(d, s, ("section_spread_ay", "range_ay", "random_spread_ay"), "cases")
 
 
-@claim("M7b", "7.2", "At 30 Hz the horizontal amplitude is negligible beside the vertical one.", "model",
-       "comparison", "RMS of ẍ ≤ {negligible_ratio} × RMS of ÿ at each of the four orbit cases", MODEL_OUT,
-       figure="fig7_09_", needs=("model",))
-def _m7b(d: ClaimData, s: ClaimSettings) -> Outcome:
-    ev = d.model
-    js, ri, words = _orbit_cases(ev)
-    ratio = ev["rms_ax"].values[js, ri] / ev["rms_ay"].values[js, ri]
-    out = K.ratio_below(np.max(ratio), 1.0, s.negligible_ratio, s.alpha,
-                        text=f"largest RMS(ẍ)/RMS(ÿ) over {words}: {K._listing(ratio, '.3f')}; judged")
+def _negligible(a: np.ndarray, b: np.ndarray, s: ClaimSettings, what: str, words: str) -> Outcome:
+    out = K.ratio_below(np.max(a / b), 1.0, s.negligible_ratio, s.alpha,
+                        text=f"largest {what} over {words}: {K._listing(a / b, '.3f')}; judged")
     out.chance_text = "a physical ratio of a deterministic model: no chance level"
     return out
 
 
+@claim("M7b", "7.2", "At 30 Hz the horizontal amplitude is negligible beside the vertical one.", "model",
+       "comparison", "standard deviation of x ≤ {negligible_ratio} × that of y (displacement about its mean) at each "
+       "of the four orbit cases", MODEL_OUT, figure="fig7_07_", needs=("model",), group=ORBITS,
+       reading="displacement: the elastic deformations of line 1039 (M7bacc: the accelerations)")
+def _m7b(d: ClaimData, s: ClaimSettings) -> Outcome:
+    ev = d.model
+    js, ri, words = _orbit_cases(ev)
+    return _negligible(ev["std_x"].values[js, ri], ev["std_y"].values[js, ri], s, "std(x)/std(y)", words)
+
+
+@claim("M7bacc", "7.2", "At 30 Hz the horizontal acceleration is negligible beside the vertical one.", "model",
+       "comparison", "RMS of ẍ ≤ {negligible_ratio} × RMS of ÿ at each of the four orbit cases", MODEL_OUT,
+       figure="fig7_09_", needs=("model",), group=ORBITS,
+       reading="acceleration: the sensor's quantity (M7b: the displacement)")
+def _m7bacc(d: ClaimData, s: ClaimSettings) -> Outcome:
+    ev = d.model
+    js, ri, words = _orbit_cases(ev)
+    return _negligible(ev["rms_ax"].values[js, ri], ev["rms_ay"].values[js, ri], s, "RMS(ẍ)/RMS(ÿ)", words)
+
+
+def _two_smallest(values: np.ndarray, s: ClaimSettings, text: str) -> Outcome:
+    met = bool(max(values[0], values[2]) < min(values[1], values[3]))
+    return K.exact_chance(met, 1 / 6, float(max(values[0], values[2]) / min(values[1], values[3])), text, s.alpha,
+                          "two named cases are the two smallest of four", bound=1.0, relation="<")
+
+
 @claim("M8", "7.2", "At 30 Hz the spectra at 5.5 and 30 µm are smaller than those at 16 and 48 µm.", "model",
-       "comparison", "RMS of ÿ (the spectrum's total magnitude, Parseval) at both 5.5 and 30 µm below both 16 and "
-       "48 µm", MODEL_OUT, figure="fig7_13_", needs=("model",))
+       "comparison", "the summed amplitude of the vertical displacement spectrum's main lines (1× shaft, Z f_c, "
+       "2Z f_c) at both 5.5 and 30 µm below both 16 and 48 µm", MODEL_OUT, figure="fig7_11_", needs=("model",),
+       group=ORBITS, reading="displacement: the main harmonics of line 1046 (M8acc: the RMS of ÿ)")
 def _m8(d: ClaimData, s: ClaimSettings) -> Outcome:
     ev = d.model
     js, ri, words = _orbit_cases(ev)
+    lines = ev["harmonic_y"].values[js, ri].sum(-1)
+    return _two_smallest(lines, s, f"main-line amplitude of y {K._listing(lines, '.3g')} µm at {words}; "
+                                   "max(5.5, 30)/min(16, 48) judged")
+
+
+@claim("M8acc", "7.2", "At 30 Hz the acceleration spectra at 5.5 and 30 µm are smaller than at 16 and 48 µm.",
+       "model", "comparison", "RMS of ÿ (the spectrum's total magnitude, Parseval) at both 5.5 and 30 µm below both "
+       "16 and 48 µm", MODEL_OUT, figure="fig7_13_", needs=("model",), group=ORBITS,
+       reading="acceleration: the sensor's quantity (M8: the displacement's main lines)")
+def _m8acc(d: ClaimData, s: ClaimSettings) -> Outcome:
+    ev = d.model
+    js, ri, words = _orbit_cases(ev)
     rms = ev["rms_ay"].values[js, ri]
-    met = bool(max(rms[0], rms[2]) < min(rms[1], rms[3]))
-    return K.exact_chance(met, 1 / 6, float(max(rms[0], rms[2]) / min(rms[1], rms[3])),
-                          f"RMS of ÿ {K._listing(rms, '.3g')} m/s² at {words}; max(5.5, 30)/min(16, 48) judged",
-                          s.alpha, "two named cases are the two smallest of four", bound=1.0, relation="<")
+    return _two_smallest(rms, s, f"RMS of ÿ {K._listing(rms, '.3g')} m/s² at {words}; max(5.5, 30)/min(16, 48) judged")

@@ -33,14 +33,14 @@ STUDY_BREAK_UM = 30.0
 class ClaimData:
     """What the claims read. Missing parts (None) make the claims that need them 'not assessed'."""
 
-    model: xr.Dataset | None = None             # model_evidence of the sweep (or of one scan point)
+    model: xr.Dataset | None = None             # model_evidence of the sweep (or of one family point)
     experiment: xr.Dataset | None = None        # the experiment cube (bearing, ric, speed, window)
     vertices: xr.Dataset | None = None          # the sensitivity analysis (vertices.nc)
     significance: xr.Dataset | None = None      # sensitivity_significance.nc
     chance: dict[str, dict] = field(default_factory=dict)  # page -> chance file (experiment, sensitivity)
     features: pd.DataFrame | None = None        # results/monitoring/features.csv
     comparisons: pd.DataFrame | None = None     # results/monitoring/comparisons.csv
-    scan: xr.Dataset | None = None              # per-law roughness of the model RQA (damping scan)
+    family: xr.Dataset | None = None            # the model family's judged points (model_family.nc)
     data_source: str = "virtual-rig"
     headline_fit: str | None = None
 
@@ -80,7 +80,7 @@ class Claim:
     @property
     def scope(self) -> str:
         """Which ledger job evaluates it: ``model`` (model evidence only), ``experiment`` (the experiment's outputs
-        and the printed tables) or ``cross`` (both, or the damping scan): so a change of one branch reruns only its
+        and the printed tables) or ``cross`` (both, or the model family): so a change of one branch reruns only its
         claims, and the report pages of the other branch stay."""
         if self.id in CROSS_CLAIMS:
             return "cross"

@@ -1,13 +1,12 @@
 """What the claims stage reads of a config: the tolerances of the ledger's criteria (config section ``claims``,
-:class:`ClaimSettings`), the params of the claims rules (:func:`claim_params`) and the damping-law scan's section
-``robustness.damping_scan`` (:class:`DampingScanSettings`, whose points the claims are evaluated at). Light on
+:class:`ClaimSettings`), the params of the claims rules (:func:`claim_params`) and the model family's section
+``robustness.model_family`` (:class:`ModelFamilySettings`, whose points the claims are evaluated at). Light on
 purpose (numpy and pandas only), so that the workflow can read it while it parses.
 """
 
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -81,8 +80,8 @@ class ClaimSettings:
 def claim_params(config: dict[str, Any], readings: bool = True) -> dict[str, Any]:
     """What the claims ledger reads of a config (section ``claims``, the normal class's range and the lower end of
     C3 in µm, α, the resolved seed): the params of the claims rules, so no other key reruns them. Without
-    ``readings`` the strict and lenient tolerances (the ledger's fragility check) are left out: the damping scan,
-    which evaluates the claims at each law but judges no fragility, is not rerun when only they change."""
+    ``readings`` the strict and lenient tolerances (the ledger's fragility check) are left out: the model family,
+    which evaluates the claims at each point but judges no fragility, is not rerun when only they change."""
     classes = config["bearing"]["clearance_classes_um"]
     rob = config["robustness"]
     normal = classes[config["sensitivity"]["normal_class"]]
@@ -92,80 +91,125 @@ def claim_params(config: dict[str, Any], readings: bool = True) -> dict[str, Any
             "seed": int(config["seed"] if rob.get("seed") is None else rob["seed"])}
 
 
-SCAN_AXES = ("c0_Ns_per_m", "k_ric", "force_y_N", "waviness_scale")
-
-
-MIN_SCAN_CLEARANCES = 3
+#: The continuous inputs of the model family (issue 29, SPEC §17), each varied over the range of
+#: ``robustness.model_family.inputs`` (docs/model.md gives every range with its reason).
+FAMILY_INPUTS = ("c0_Ns_per_m", "k_ric", "k_f", "mass_kg", "force_y_N", "waviness_scale", "unbalance_scale",
+                 "stiffness_scale")
+FAMILY_INPUT_UNITS = {"c0_Ns_per_m": "N s/m", "k_ric": "1", "k_f": "1", "mass_kg": "kg", "force_y_N": "N",
+                      "waviness_scale": "1", "unbalance_scale": "1", "stiffness_scale": "1"}
+#: The structural readings: where SPEC departs from the printed equations, each a set of fixed values. ``spec`` is
+#: SPEC §2 as configured; ``printed_waviness`` Eqs 5.7–5.8 at the fixed ψ₀; ``constant_damping`` a damping
+#: constant in RIC (k_ric = 0, so k_ric leaves that reading's design); ``row2_equal`` both rows at one clearance.
+#: The printed contact exponent γ − 1 = 1/2 (Eqs 5.5–5.6) is not a reading: with the printed K the bearing is
+#: rigid (its static deflection under F_y is 7·10⁻¹⁹ m), which no fixed step can integrate (docs/model.md).
+FAMILY_READINGS = {
+    "spec": {},
+    "printed_waviness": {"waviness_angle": "printed"},
+    "constant_damping": {"k_ric": 0.0},
+    "row2_equal": {"row2_clearance_ratio": 1.0},
+}
+MIN_FAMILY_CLEARANCES = 3
 
 
 @dataclass(frozen=True)
-class DampingScanSettings:
-    """Config section ``robustness.damping_scan`` resolved against the model config."""
+class ModelFamilySettings:
+    """Config section ``robustness.model_family`` resolved against the model config."""
 
-    c0_Ns_per_m: tuple[float, ...]
-    k_ric: tuple[float, ...]
-    force_y_N: tuple[float, ...]
-    waviness_scale: tuple[float, ...]
+    readings: tuple[tuple[str, int], ...]        # (reading, Morris trajectories r; 0: its default point only)
+    inputs: tuple[tuple[str, float, float], ...]  # (input, low, high)
+    defaults: tuple[tuple[str, float], ...]       # each input's value in the model config
+    levels: int
     speeds_hz: tuple[float, ...]
     ric_um: tuple[float, ...]
     revolutions: int
-    permutations: int
     jobs: int
+    seed: int
     alpha: float = 0.05
 
     @classmethod
-    def from_config(cls, config: dict[str, Any]) -> DampingScanSettings:
-        """Empty ``force_y_N`` / ``waviness_scale`` / ``speeds_hz`` = the model's own value(s); ``revolutions``
-        null = ``model.integration.revolutions``. Every damping law of the grid must stay ≥ 0 N·s/m."""
-        from bearingrqa.model import damping_coefficient, ric_values_um
+    def from_config(cls, config: dict[str, Any]) -> ModelFamilySettings:
+        """Empty ``speeds_hz`` = the model sweep's speeds. Every range must hold the model's own value and keep the
+        damping ≥ 0 at every clearance and speed of the family."""
+        from bearingrqa.model import damping_coefficient
 
-        sec = config["robustness"]["damping_scan"]
+        key = "robustness.model_family"
+        sec = config["robustness"]["model_family"]
         model = config["model"]
-        axes = {
-            "c0_Ns_per_m": tuple(float(v) for v in sec["c0_Ns_per_m"]),
-            "k_ric": tuple(float(v) for v in sec["k_ric"]),
-            "force_y_N": tuple(float(v) for v in sec["force_y_N"]) or (float(model["force_y_N"]),),
-            "waviness_scale": tuple(float(v) for v in sec["waviness_scale"]) or (1.0,),
-        }
-        for name, values in axes.items():
-            if not values:
-                raise config_error(f"config key 'robustness.damping_scan.{name}' must list at least one value")
-            if len(set(values)) != len(values):
-                raise config_error(f"config key 'robustness.damping_scan.{name}' = {list(values)} has duplicates")
+        readings = tuple((str(k), int(v)) for k, v in sec["readings"].items())
+        unknown = sorted({k for k, _ in readings} - set(FAMILY_READINGS))
+        if unknown or not readings:
+            raise config_error(f"config key '{key}.readings' names {unknown or 'nothing'}; known: "
+                                f"{', '.join(FAMILY_READINGS)}")
+        defaults = family_defaults(model)
+        inputs = []
+        for name in FAMILY_INPUTS:
+            low, high = (float(v) for v in sec["inputs"][name])
+            if not low < high:
+                raise config_error(f"config key '{key}.inputs.{name}' = {[low, high]} must be [low, high], low < high")
+            inputs.append((name, low, high))
         speeds = tuple(float(v) for v in sec["speeds_hz"]) or tuple(float(v) for v in model["sweep"]["speeds_hz"])
-        sweep = ric_values_um(model["sweep"])
-        n_max = int(sec["ric_points"])
-        if n_max < MIN_SCAN_CLEARANCES:
-            raise config_error(f"config key 'robustness.damping_scan.ric_points' = {n_max} must be ≥ "
-                                f"{MIN_SCAN_CLEARANCES}")
-        stride = max(1, math.ceil(sweep.size / n_max))
-        rics = tuple(float(r) for r in sec.get("ric_um") or sweep[::stride])
-        if len(rics) < MIN_SCAN_CLEARANCES or np.any(np.diff(rics) <= 0) or min(rics) <= 0:
-            raise config_error(f"config key 'robustness.damping_scan.ric_um' = {list(rics)} must list ≥ "
-                                f"{MIN_SCAN_CLEARANCES} increasing positive clearances (µm)")
-        revs = sec.get("revolutions")
-        revs = int(model["integration"]["revolutions"] if revs is None else revs)
-        for c0, k in itertools.product(axes["c0_Ns_per_m"], axes["k_ric"]):
-            law = dict(model["damping"], c0_Ns_per_m=c0, k_ric=k)
+        rics = tuple(float(r) for r in sec["ric_um"])
+        if len(rics) < MIN_FAMILY_CLEARANCES or np.any(np.diff(rics) <= 0) or min(rics) <= 0:
+            raise config_error(f"config key '{key}.ric_um' = {list(rics)} must list ≥ {MIN_FAMILY_CLEARANCES} "
+                                "increasing positive clearances (µm)")
+        box = {n: (lo, hi) for n, lo, hi in inputs}
+        for c0, k_ric, k_f in itertools.product(box["c0_Ns_per_m"], box["k_ric"], box["k_f"]):
+            law = dict(model["damping"], c0_Ns_per_m=c0, k_ric=k_ric, k_f=k_f)
             for ric, speed in itertools.product((min(rics), max(rics)), speeds):
                 try:
                     damping_coefficient(law, ric, speed)
                 except ValueError as err:
-                    raise config_error(f"config key 'robustness.damping_scan.k_ric' = {k} with c0 = {c0:g} N·s/m: "
-                                        f"{err}") from None
-        return cls(**axes, speeds_hz=speeds, ric_um=rics, revolutions=revs,
-                   permutations=int(sec["permutations"]), jobs=int(sec["jobs"]),
+                    raise config_error(f"config key '{key}.inputs': the corner c0 = {c0:g}, k_ric = {k_ric:g}, "
+                                        f"k_f = {k_f:g}: {err}") from None
+        seed = config["robustness"].get("seed")
+        return cls(readings=readings, inputs=tuple(inputs), defaults=tuple(defaults.items()),
+                   levels=int(sec["levels"]), speeds_hz=speeds, ric_um=rics, revolutions=int(sec["revolutions"]),
+                   jobs=int(sec["jobs"]), seed=int(config["seed"] if seed is None else seed),
                    alpha=float(config["robustness"]["alpha"]))
 
-    def grid(self) -> pd.DataFrame:
-        """One row per scan point (index ``point``), columns :data:`SCAN_AXES`."""
-        rows = list(itertools.product(*(getattr(self, a) for a in SCAN_AXES)))
-        return pd.DataFrame(rows, columns=list(SCAN_AXES)).rename_axis("point")
+    def design(self) -> pd.DataFrame:
+        """Every point (index ``point``): its reading, Morris trajectory (−1: the reading's default point, first in
+        each reading) and the values of :data:`FAMILY_INPUTS`. A reading's fixed values replace its inputs; the
+        others follow SALib's Morris sample (``levels`` grid levels, r trajectories, seeded per reading)."""
+        from SALib.sample import morris
+
+        rows = []
+        defaults = dict(self.defaults)
+        for k, (reading, r) in enumerate(self.readings):
+            fixed = {n: v for n, v in FAMILY_READINGS[reading].items() if n in FAMILY_INPUTS}
+            base = {**defaults, **fixed}
+            rows.append({"reading": reading, "trajectory": -1, **base})
+            free = self.free_inputs(reading)
+            if r <= 0:
+                continue
+            problem = self.problem(reading)
+            x = morris.sample(problem, N=r, num_levels=self.levels, seed=self.seed + 29 * (k + 1))
+            for i, row in enumerate(x):
+                rows.append({"reading": reading, "trajectory": i // (len(free) + 1), **base,
+                             **dict(zip(free, (float(v) for v in row), strict=True))})
+        return pd.DataFrame(rows).rename_axis("point")
+
+    def free_inputs(self, reading: str) -> list[str]:
+        """The inputs a reading varies (those it does not fix)."""
+        return [n for n in FAMILY_INPUTS if n not in FAMILY_READINGS[reading]]
+
+    def problem(self, reading: str) -> dict[str, Any]:
+        """SALib's problem of a reading: its free inputs and their ranges."""
+        box = {n: [lo, hi] for n, lo, hi in self.inputs}
+        free = self.free_inputs(reading)
+        return {"num_vars": len(free), "names": free, "bounds": [box[n] for n in free]}
 
     def part(self, k: int) -> pd.DataFrame:
-        """The points of job ``k`` of ``jobs`` (round robin, so every job gets small and large damping)."""
-        grid = self.grid()
-        return grid.iloc[k::self.jobs]
+        """The points of job ``k`` of ``jobs`` (round robin)."""
+        return self.design().iloc[k::self.jobs]
 
     def n_parts(self) -> int:
-        return min(self.jobs, len(self.grid()))
+        return min(self.jobs, len(self.design()))
+
+
+def family_defaults(model: dict[str, Any]) -> dict[str, float]:
+    """The model config's own value of each of :data:`FAMILY_INPUTS` (the scale factors are 1)."""
+    d = model["damping"]
+    return {"c0_Ns_per_m": float(d["c0_Ns_per_m"]), "k_ric": float(d["k_ric"]), "k_f": float(d["k_f"]),
+            "mass_kg": float(model["mass_kg"]), "force_y_N": float(model["force_y_N"]), "waviness_scale": 1.0,
+            "unbalance_scale": 1.0, "stiffness_scale": 1.0}

@@ -91,31 +91,58 @@ def _s3(d: ClaimData, s: ClaimSettings) -> Outcome:
                         "clearances and speeds")
 
 
+FAMILY_OUT = ("results/claims/model_family.nc",)
+
+
+def _anchors(d: ClaimData, reading: str) -> tuple[int, int] | None:
+    """Positions of SPEC's and a reading's default points in the model family, None without both."""
+    from bearingrqa.claims.family_analysis import anchor
+
+    fam = d.family
+    if fam is None:
+        return None
+    spec, other = anchor(fam, "spec"), anchor(fam, reading)
+    return None if spec is None or other is None else (spec, other)
+
+
 @claim("S4", "8.3.1", "The clearance-dependent damping removes unexplained fluctuations of the RQA.", "model",
-       "comparison", "damping-law scan at the model's c0: the roughness (mean |second difference| over RIC of the "
+       "comparison", "the model family's default points: the roughness (mean |second difference| over RIC of the "
        "model quantifiers' window means, relative to their mean) with the model's k_ric ≤ {smoother_ratio} × that "
-       "with k_ric = 0", ("results/robustness/damping_scan.nc",), figure="claims_damping_laws")
+       "of the constant-damping reading (k_ric = 0)", FAMILY_OUT, figure="claims_model_family")
 def _s4(d: ClaimData, s: ClaimSettings) -> Outcome:
-    sc = d.scan
-    if sc is None or "roughness" not in sc:
-        return not_assessed("needs the damping-law scan with k_ric = 0 and the model's k_ric at the model's c0")
-    c0, k = float(sc.attrs["model_c0"]), float(sc.attrs["model_k_ric"])
-    c0s, ks, rough = sc["c0_Ns_per_m"].values, sc["k_ric"].values, sc["roughness"].values
-    with_k = rough[np.isclose(c0s, c0) & np.isclose(ks, k)]
-    without = rough[np.isclose(c0s, c0) & np.isclose(ks, 0.0)]
-    if with_k.size == 0 or without.size == 0 or k == 0:
-        return not_assessed(f"the scan needs k_ric = 0 and k_ric = {k:g} at c0 = {c0:g} N·s/m")
-    out = K.ratio_below(float(with_k[0]), float(without[0]), s.smoother_ratio, s.alpha,
-                        text=f"roughness with k_ric = {k:g} / with k_ric = 0 at c0 = {c0:g} N·s/m")
+    pair = _anchors(d, "constant_damping")
+    if pair is None:
+        return not_assessed("needs the model family's default points of the readings spec and constant_damping")
+    fam = d.family
+    k = float(fam["k_ric"].values[pair[0]])
+    if k == 0:
+        return not_assessed("the model's own k_ric is 0: its damping is already constant in RIC")
+    rough = fam["roughness"].values
+    out = K.ratio_below(float(rough[pair[0]]), float(rough[pair[1]]), s.smoother_ratio, s.alpha,
+                        text=f"roughness with k_ric = {k:g} / with k_ric = 0 at c0 = "
+                             f"{float(fam['c0_Ns_per_m'].values[pair[0]]):g} N·s/m")
     out.chance_text = "deterministic model laws compared: no sampling chance; tolerance only"
     return out
 
 
 @claim("S5", "5.3, 8.3.1", "The second row's ~10 % smaller clearance changes the response only slightly.", "model",
-       "insensitivity", "needs a sweep with both rows at one clearance", ())
+       "insensitivity", "the model family's default points with row 2 at model.row2_clearance_ratio and at 1.0: the "
+       "median over speed and RIC of |ΔRMS(ÿ)| / RMS(ÿ) ≤ {slight_rel}", FAMILY_OUT, figure="claims_model_family")
 def _s5(d: ClaimData, s: ClaimSettings) -> Outcome:
-    return not_assessed("this run simulates only model.row2_clearance_ratio = 0.9; testing it needs a second sweep "
-                        "with model.row2_clearance_ratio = 1.0 and a comparison of the two responses")
+    pair = _anchors(d, "row2_equal")
+    if pair is None:
+        return not_assessed("needs the model family's default points of the readings spec and row2_equal (both "
+                            "rows at one clearance)")
+    rms = d.family["rms_ay"].values
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rel = np.abs(rms[pair[1]] - rms[pair[0]]) / rms[pair[0]]  # speed, ric
+    out = K.ratio_below(float(np.nanmedian(rel)), 1.0, s.slight_rel, s.alpha,
+                        text=f"median |ΔRMS(ÿ)|/RMS(ÿ) between row-2 ratios over {np.isfinite(rel).sum()} (speed, "
+                             f"RIC) cases (largest {np.nanmax(rel):.3f})")
+    K.sliced(out, np.nanmedian(rel, axis=1), np.nanmedian(rel, axis=1) <= s.slight_rel, line=s.slight_rel,
+             what="speeds: median |ΔRMS(ÿ)|/RMS(ÿ)")
+    out.chance_text = "two deterministic readings of the model compared: no sampling chance; tolerance only"
+    return out
 
 
 def _model_minimum_near(d: ClaimData, s: ClaimSettings, cid: str, low: float, high: float) -> Outcome:

@@ -100,6 +100,20 @@ def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15):
 
 
 @njit(cache=True, inline="always")
+def _fir_at(taps, buf, slot):
+    """The FIR output whose window ends at ring slot ``slot``: taps[q] meets the sample of step i − q, in slot
+    (i − q) mod L, i.e. slots slot, slot − 1, …, 0, then L − 1, …, slot + 1 (two runs in the order q = 0 … L − 1, so
+    no modulo per tap, and the sum's order is fixed)."""
+    ntap = taps.shape[0]
+    acc = 0.0
+    for q in range(slot + 1):
+        acc += taps[q] * buf[slot - q]
+    for q in range(slot + 1, ntap):
+        acc += taps[q] * buf[slot - q + ntap]
+    return acc
+
+
+@njit(cache=True, inline="always")
 def _rotate(ph, rot, out):
     for k in range(_NPH):
         c = ph[k, 0] * rot[k, 0] - ph[k, 1] * rot[k, 1]
@@ -110,13 +124,14 @@ def _rotate(ph, rot, out):
 
 @njit(cache=True)
 def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_steps, resync_every,
-                  p_start, p_every, n_p, taps, decim, s_start, n_s, d_start, d_stride, n_d):
+                  p_start, p_every, n_p, taps, decim, s_start, n_s, d_start, d_stride, n_d, disp=False):
     """Fixed-step RK4 from t = 0 over ``n_steps`` steps of length ``h``.
 
     Records, at step indices i (t = i h):
       * Poincaré samples ``poinc[k]`` = (x, y, ẋ, ẏ, ẍ, ÿ) at i = p_start + k p_every, k < n_p;
       * sensor samples ``sens[k]`` = FIR-filtered (ẍ, ÿ) centred at i = s_start + k decim, k < n_s
-        (zero-phase: taps[(L-1)/2] sits on the output instant), kept in a ring buffer of L samples;
+        (zero-phase: taps[(L-1)/2] sits on the output instant), kept in a ring buffer of L samples; with ``disp``
+        also the FIR-filtered displacements (x, y) in columns 2 and 3 (the accelerations' sums are unchanged);
       * dense samples ``dense[k]`` = (x, y, ẋ, ẏ, ẍ, ÿ) at i = d_start + k d_stride, k < n_d.
     The accelerations at step i are the first RK4 stage of step i, so recording costs no extra
     right-hand-side evaluation. Requires s_start >= (L-1)/2 and n_steps large enough for every
@@ -139,8 +154,10 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
     half = (ntap - 1) // 2
     bufx = np.zeros(ntap)
     bufy = np.zeros(ntap)
+    bufdx = np.zeros(ntap if disp else 1)
+    bufdy = np.zeros(ntap if disp else 1)
     poinc = np.full((n_p, 6), np.nan)
-    sens = np.full((n_s, 2), np.nan)
+    sens = np.full((n_s, 4 if disp else 2), np.nan)
     dense = np.full((n_d, 6), np.nan)
     x = state0[0]
     y = state0[1]
@@ -169,22 +186,18 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
             slot = i % ntap
             bufx[slot] = ax1
             bufy[slot] = ay1
+            if disp:
+                bufdx[slot] = x
+                bufdy[slot] = y
             ic = i - half                       # output instant whose window just completed
             if ic >= s_start and (ic - s_start) % decim == 0:
                 k = (ic - s_start) // decim
                 if k < n_s:
-                    accx = 0.0
-                    accy = 0.0
-                    # taps[q] meets the sample of step i - q, in ring slot (i - q) mod L: slots slot, slot-1, …, 0,
-                    # then L-1, …, slot+1 (two runs, in the order q = 0 … L-1, so no modulo per tap)
-                    for q in range(slot + 1):
-                        accx += taps[q] * bufx[slot - q]
-                        accy += taps[q] * bufy[slot - q]
-                    for q in range(slot + 1, ntap):
-                        accx += taps[q] * bufx[slot - q + ntap]
-                        accy += taps[q] * bufy[slot - q + ntap]
-                    sens[k, 0] = accx
-                    sens[k, 1] = accy
+                    sens[k, 0] = _fir_at(taps, bufx, slot)
+                    sens[k, 1] = _fir_at(taps, bufy, slot)
+                    if disp:
+                        sens[k, 2] = _fir_at(taps, bufdx, slot)
+                        sens[k, 3] = _fir_at(taps, bufdy, slot)
         if i == n_steps:
             break
         # --- RK4 step from t to t + h

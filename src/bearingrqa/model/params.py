@@ -23,6 +23,11 @@ DAMPING_ASSUMPTION = (
     "c_x = c_y = c0 (1 - k_ric RIC/ric_ref) (1 + k_f (f_s - f_ref)/f_span), linear in RIC, "
     "speed dependent, larger for small clearance; c0, k_ric, k_f, ric_ref, f_ref, f_span from config."
 )
+#: Readings of the raceway waviness (``model.waviness.angle``). ``contact`` (SPEC §2, the default): at each ball's
+#: contact angle ψ_j(t), outer w_o = U_o sin(N_o ψ_j), inner w_i = U_i sin(N_i (ψ_j − ω_s t)). ``printed``: Eqs
+#: 5.7–5.8 as printed, at the fixed ψ₀ = 2πj/n of Eq 5.2 (each ball's angle at t = 0), so each ball carries a
+#: constant offset that travels with the cage (issue 29: one of the model family's structural readings).
+WAVINESS_ANGLES = ("contact", "printed")
 
 
 def damping_coefficient(damping_cfg: dict[str, Any], ric_um: float, speed_hz: float) -> float:
@@ -42,6 +47,15 @@ def eccentricity_m(ecc_cfg: dict[str, Any], speed_hz: float) -> float:
     values = np.asarray(ecc_cfg["values_um"], dtype=float)
     order = np.argsort(speeds)
     return float(np.interp(speed_hz, speeds[order], values[order])) * UM
+
+
+def waviness_angle(waviness_cfg: dict[str, Any]) -> str:
+    """The waviness reading of ``model.waviness.angle`` (default ``contact``), checked against
+    :data:`WAVINESS_ANGLES`."""
+    angle = str(waviness_cfg.get("angle", "contact"))
+    if angle not in WAVINESS_ANGLES:
+        raise ValueError(f"model.waviness.angle: {angle!r}; one of {', '.join(WAVINESS_ANGLES)}")
+    return angle
 
 
 @dataclass(frozen=True)
@@ -69,6 +83,7 @@ class ModelParams:
     outer_amplitude_m: float
     outer_count: int
     outer_phase_rad: float
+    waviness_angle: str = "contact"  # WAVINESS_ANGLES
 
     @classmethod
     def from_config(cls, model_cfg: dict[str, Any], bearing_cfg: dict[str, Any], ric_um: float,
@@ -98,6 +113,7 @@ class ModelParams:
             outer_amplitude_m=float(w["outer_amplitude_um"]) * UM,
             outer_count=int(w["outer_count"]),
             outer_phase_rad=float(w["outer_phase_rad"]),
+            waviness_angle=waviness_angle(w),
         )
 
     def replace(self, **changes: Any) -> ModelParams:

@@ -73,6 +73,8 @@ class SimulationResult:
     sensor_time: np.ndarray                 # s, from the end of the transient
     acc_vertical: np.ndarray                # ÿ, m/s², anti-aliased and decimated
     acc_horizontal: np.ndarray              # ẍ
+    disp_vertical: np.ndarray               # y, m, anti-aliased and decimated (empty unless displacement=True)
+    disp_horizontal: np.ndarray             # x, m
     poincare_time: np.ndarray               # s, absolute (t_tr + k/f_s)
     poincare: np.ndarray                    # (n_rev, 6): x, y, ẋ, ẏ, ẍ, ÿ; NaN if not exact
     dense_time: np.ndarray = field(default_factory=lambda: np.empty(0))
@@ -101,8 +103,9 @@ def _kernel_params(p: ModelParams) -> tuple[np.ndarray, np.ndarray]:
     prm = np.array([p.mass_kg, p.stiffness, p.gamma, p.outer_amplitude_m, p.inner_amplitude_m,
                     p.damping_x, p.damping_y, p.force_x_N, p.force_y_N,
                     p.mass_kg * p.eccentricity_m * p.omega_s**2])
-    omegas = np.array([p.omega_c, p.outer_count * p.omega_c, p.inner_count * (p.omega_c - p.omega_s),
-                       p.omega_s])
+    fixed = p.waviness_angle == "printed"  # Eqs 5.7–5.8 at ψ₀: the waviness phasors stand still
+    omegas = np.array([p.omega_c, 0.0 if fixed else p.outer_count * p.omega_c,
+                       0.0 if fixed else p.inner_count * (p.omega_c - p.omega_s), p.omega_s])
     return prm, omegas
 
 
@@ -114,7 +117,7 @@ def initial_state(p: ModelParams) -> np.ndarray:
 def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int | None = 100,
              n_sensor: int | None = None, sensor_rate_hz: float = 1562.5, max_step_s: float = 10e-6,
              dense_stride: int = 0, sensor: bool = True, state0: np.ndarray | None = None,
-             fir_taps: np.ndarray | None = None) -> SimulationResult:
+             fir_taps: np.ndarray | None = None, displacement: bool = False) -> SimulationResult:
     """Integrate the model and return Poincaré, sensor-rate and (optionally) dense outputs.
 
     The record starts after the transient (rounded up to a whole number of revolutions when the
@@ -122,7 +125,8 @@ def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int 
     samples if given (then as many whole revolutions as fit give Poincaré points).
     ``dense_stride`` > 0 also stores the full state every ``dense_stride`` steps over the record.
     ``sensor=False`` skips the sensor output (then the transient may be 0). ``state0`` overrides
-    the initial (x, y, ẋ, ẏ).
+    the initial (x, y, ẋ, ẏ). ``displacement=True`` also returns x and y at the sensor rate through the same
+    anti-aliasing filter (the accelerations are the same bits either way).
     """
     p = params
     if p.n_balls > MAX_BALLS:
@@ -160,13 +164,15 @@ def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int 
     poinc, sens, dense = integrate_rk4(
         s0, prm, omegas, *consts, h, n_steps, n_rev_steps or 10_000,
         n_tr, n_rev_steps or 1, n_p, taps, plan.decimation, n_tr, n_sensor,
-        n_tr, max(dense_stride, 1), n_d)
+        n_tr, max(dense_stride, 1), n_d, bool(displacement))
     t_tr = n_tr * h
     rev_period = 1.0 / p.speed_hz
     return SimulationResult(
         params=p, plan=plan, transient_s=t_tr, sensor_rate_hz=sensor_rate_hz,
         sensor_time=np.arange(n_sensor) * (plan.decimation * h),
         acc_vertical=sens[:, 1], acc_horizontal=sens[:, 0],
+        disp_vertical=sens[:, 3] if displacement else np.empty(0),
+        disp_horizontal=sens[:, 2] if displacement else np.empty(0),
         poincare_time=t_tr + np.arange(n_p) * rev_period, poincare=poinc,
         dense_time=t_tr + np.arange(n_d) * (dense_stride * h), dense=dense, fir_taps=taps,
     )

@@ -55,10 +55,12 @@ def sweep_attrs(result: SimulationResult) -> dict[str, Any]:
 
 
 def simulate_sweep(config: dict[str, Any], speed_hz: float, ric_um: Sequence[float] | None = None,
-                   progress: Callable[[float, SimulationResult, float], None] | None = None) -> xr.Dataset:
+                   progress: Callable[[float, SimulationResult, float], None] | None = None,
+                   displacement: bool = True) -> xr.Dataset:
     """Simulate every clearance at one speed; dims (ric, time) for sensor series, (ric, revolution) for Poincaré.
 
-    ``progress(ric_um, result, seconds)`` is called after each clearance.
+    ``progress(ric_um, result, seconds)`` is called after each clearance. With ``displacement`` the cube also keeps
+    the displacements x, y at the sensor rate (m; the orbit and spectrum claims M7, M8 read them, issue 29).
     """
     model_cfg, bearing_cfg = config["model"], config["bearing"]
     rics = ric_values_um(model_cfg["sweep"]) if ric_um is None else np.asarray(ric_um, dtype=float)
@@ -66,7 +68,8 @@ def simulate_sweep(config: dict[str, Any], speed_hz: float, ric_um: Sequence[flo
     results = []
     for ric in rics:
         t0 = time.perf_counter()
-        res = simulate(ModelParams.from_config(model_cfg, bearing_cfg, float(ric), speed_hz), **kw)
+        res = simulate(ModelParams.from_config(model_cfg, bearing_cfg, float(ric), speed_hz), **kw,
+                       displacement=displacement)
         results.append(res)
         if progress is not None:
             progress(float(ric), res, time.perf_counter() - t0)
@@ -76,6 +79,13 @@ def simulate_sweep(config: dict[str, Any], speed_hz: float, ric_um: Sequence[flo
                          {"units": "m/s2", "long_name": "vertical acceleration (y), anti-aliased at sensor rate"}),
         "acc_horizontal": (("ric", "time"), np.stack([r.acc_horizontal for r in results]),
                            {"units": "m/s2", "long_name": "horizontal acceleration (x), anti-aliased at sensor rate"}),
+        **({
+            "disp_vertical": (("ric", "time"), np.stack([r.disp_vertical for r in results]),
+                              {"units": "m", "long_name": "vertical displacement (y), anti-aliased at sensor rate"}),
+            "disp_horizontal": (("ric", "time"), np.stack([r.disp_horizontal for r in results]),
+                                {"units": "m", "long_name": "horizontal displacement (x), anti-aliased at sensor "
+                                                            "rate"}),
+        } if displacement else {}),
         "damping": (("ric",), np.array([r.params.damping_y for r in results]),
                     {"units": "N s/m", "long_name": "damping c_x = c_y (ASSUMPTION, see damping_assumption)"}),
     }

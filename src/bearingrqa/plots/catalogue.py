@@ -12,9 +12,6 @@ import pandas as pd
 
 #: The study's figures: number → quantifier, all for Bearing 1 at 10 Hz (thesis §7.4.3).
 STUDY_FIGURES = {"7.39": "L", "7.40": "ENTR", "7.41": "LAM", "7.42": "TT", "7.43": "RPDE"}
-#: The damping-scan phase diagrams: model statistic → figure stem.
-FIGURE_STEMS = {"model_quiet_band": "robustness_damping_quiet_band", "model_step_30um": "robustness_damping_step",
-                "model_minima_30um": "robustness_damping_minima"}
 
 
 def nearest(values: Sequence[float], targets: Sequence[float]) -> list[float]:

@@ -60,48 +60,62 @@ def _num(value) -> float:
         return np.nan
 
 
-def damping_laws_figure(table: pd.DataFrame, summary: dict[str, Any], default: dict[str, float] | None = None):
-    """Left: claims holding (colour and number) over c0 × k_ric (first load and waviness factor of the grid; the
-    others share the colour scale in the table), star = the config's law, circle = the best law. Right: the best
-    law's count against the max-over-laws null band."""
-    t = table[(table["force_y_N"] == table["force_y_N"].iloc[0])
-              & (table["waviness_scale"] == table["waviness_scale"].iloc[0])]
-    c0 = np.unique(t["c0_Ns_per_m"].to_numpy(float))
-    kr = np.unique(t["k_ric"].to_numpy(float))
-    grid = np.full((kr.size, c0.size), np.nan)
-    for _, row in t.iterrows():
-        grid[np.searchsorted(kr, row["k_ric"]), np.searchsorted(c0, row["c0_Ns_per_m"])] = row["claims_holding"]
+def family_counts_figure(table: pd.DataFrame, summary: dict[str, Any]):
+    """The model family: claims holding at every point, by reading (default points as stars, the best circled),
+    against the max-over-design null's 95 % band of the best count (grey) and its mean (dashed)."""
     n = len(summary["claims"])
-    fig, (ax, bx) = new_figure(1, 2, figsize=(10.5, 4.2), gridspec_kw={"width_ratios": [2.2, 1.0]})
-    im = ax.imshow(grid, origin="lower", aspect="auto", vmin=0, vmax=n, cmap="viridis")
-    for j in range(kr.size):
-        for i in range(c0.size):
-            if np.isfinite(grid[j, i]):
-                ax.text(i, j, f"{grid[j, i]:.0f}", ha="center", va="center", color="w" if grid[j, i] < n / 2 else "k")
-    ax.set_xticks(range(c0.size), [f"{v:g}" for v in c0])
-    ax.set_yticks(range(kr.size), [f"{v:g}" for v in kr])
-    ax.set_xlabel("damping c0 (N·s/m)")
-    ax.set_ylabel("clearance slope k_ric (1)")
-    best = summary["best_law"]
-    if best["c0_Ns_per_m"] in c0 and best["k_ric"] in kr:
-        ax.plot(np.searchsorted(c0, best["c0_Ns_per_m"]), np.searchsorted(kr, best["k_ric"]), "o", mfc="none",
-                mec="r", ms=26, mew=2, label="best law")
-    if default and default.get("c0_Ns_per_m") in c0 and default.get("k_ric") in kr:
-        ax.plot(np.searchsorted(c0, default["c0_Ns_per_m"]), np.searchsorted(kr, default["k_ric"]), "*", color="r",
-                ms=12, label="the model's law")
-    ax.legend(loc="upper right", fontsize=8)
-    fig.colorbar(im, ax=ax, label=f"claims holding (of {n})")
-    bx.bar([0], [summary["best_holding"]], color="C0", width=0.5, label="best law")
-    bx.errorbar([0], [summary["null_best_mean"]],
-                yerr=[[summary["null_best_mean"] - summary["null_best_low"]],
-                      [summary["null_best_high"] - summary["null_best_mean"]]],
-                fmt="s", color="k", capsize=6, label="chance: best of the laws (95 % band)")
-    bx.set_xticks([0], [f"{summary['laws']} laws"])
-    bx.set_ylim(0, n)
-    bx.set_ylabel("claims holding")
-    bx.legend(loc="upper right", fontsize=8)
-    bx.set_title(f"p = {summary['p_best']:.3g}", fontsize=9)
-    figure_title(fig, "Model-class claims of the study across damping laws (issue 22)")
+    fig, ax = new_figure(figsize=(9.0, 3.6))
+    ax.axhspan(summary["null_best_low"], summary["null_best_high"], color="0.85", zorder=0,
+               label=f"chance: best of {summary['points']} points (95 % band)")
+    ax.axhline(summary["null_best_mean"], color="0.4", ls="--", lw=1)
+    for k, (reading, rows) in enumerate(table.groupby("reading", sort=False)):
+        x = rows.index.to_numpy()
+        design = rows["trajectory"].to_numpy() >= 0
+        ax.scatter(x[design], rows["claims_holding"].to_numpy()[design], s=16, color=f"C{k}", label=reading)
+        ax.scatter(x[~design], rows["claims_holding"].to_numpy()[~design], s=90, marker="*", color=f"C{k}",
+                   edgecolor="k", zorder=3)
+    best = summary["best_point"]
+    ax.plot([best], [summary["best_holding"]], "o", mfc="none", mec="r", ms=14, mew=2, label="best point")
+    ax.set_xlabel("design point (★: a reading's default point)")
+    ax.set_ylabel(f"model claims holding (of {n})")
+    ax.set_ylim(0, n)
+    ax.legend(loc="upper left", fontsize=7, ncol=3)
+    ax.set_title(f"best {summary['best_holding']} vs chance {summary['null_best_mean']:.1f} "
+                 f"(p = {summary['p_best']:.3g})", fontsize=9)
+    figure_title(fig, "The model family: the study's model claims at every plausible reading (issue 29)")
+    return fig
+
+
+def morris_figure(indices: pd.DataFrame, reading: str = "spec", columns: int = 6):
+    """Morris μ*–σ of each claim's relative margin (one panel per claim, one point per input) in one reading; the
+    count of claims holding in the first panel."""
+    sel = indices[(indices["reading"] == reading) & indices["mu_star"].notna()]
+    targets = list(dict.fromkeys(sel["target"]))
+    if not targets:
+        fig, ax = new_figure(figsize=(6.0, 2.0))
+        ax.text(0.5, 0.5, f"no Morris indices in the reading {reading} (r = 0 or margins undefined)",
+                ha="center", va="center", transform=ax.transAxes)
+        ax.set_axis_off()
+        return fig
+    targets = sorted(targets, key=lambda t: t != "claims holding")
+    rows = -(-len(targets) // columns)
+    fig, axes = new_figure(rows, columns, figsize=(2.1 * columns, 1.9 * rows), squeeze=False)
+    inputs = list(dict.fromkeys(indices["input"]))
+    for ax, target in zip(axes.ravel(), targets, strict=False):
+        t = sel[sel["target"] == target]
+        for i, name in enumerate(inputs):
+            r = t[t["input"] == name]
+            if len(r):
+                ax.scatter(r["mu_star"], r["sigma"].fillna(0.0), s=18, color=f"C{i % 10}",
+                           label=name if target == targets[0] else None)
+        ax.set_title(target, fontsize=8)
+        ax.tick_params(labelsize=6)
+    for ax in axes.ravel()[len(targets):]:
+        ax.set_axis_off()
+    fig.legend(loc="lower center", ncol=len(inputs), fontsize=7)
+    fig.supxlabel("μ* (mean |elementary effect| of the margin)", fontsize=8)
+    fig.supylabel("σ", fontsize=8)
+    figure_title(fig, f"Which input decides each model claim: Morris μ*–σ of its margin (reading {reading})")
     return fig
 
 

@@ -15,7 +15,7 @@ from bearingrqa.sensitivity import MIN_CLEARANCES
 SPAWN_KEY = 13_013
 
 
-STREAMS = {"permutation": 1, "noise": 2, "bootstrap": 3, "effect_size": 4, "study": 5, "model": 6, "scan": 7}
+STREAMS = {"permutation": 1, "noise": 2, "bootstrap": 3, "effect_size": 4, "study": 5, "model": 6, "family": 7}
 
 
 @dataclass(frozen=True)
@@ -57,7 +57,7 @@ class RobustnessSettings:
         )
 
     def rng(self, stream: str, *key: int) -> np.random.Generator:
-        """The seeded generator of one stream (permutation, noise, bootstrap, effect_size, study, model, scan),
-        optionally sub-keyed (e.g. the scan's point index, so a point's draws do not depend on the job split)."""
+        """The seeded generator of one stream (permutation, noise, bootstrap, effect_size, study, model, family),
+        optionally sub-keyed (e.g. the model family's point index: a point's draws do not depend on the job split)."""
         return np.random.default_rng(np.random.SeedSequence(
             self.seed, spawn_key=(SPAWN_KEY, STREAMS[stream], *(int(k) for k in key))))
