@@ -260,3 +260,19 @@ def test_calibrated_model_is_the_best_point_on_the_main_sweep(config):
     assert len(wide.ric_um) == 100 and wide.speeds_hz == (10.0, 20.0, 30.0, 40.0, 50.0) and wide.revolutions == 100
     cfg = point_config(config, point, wide.revolutions)
     assert cfg["model"]["mass_kg"] == float(best["mass_kg"])
+
+
+def test_calibrated_model_is_judged_by_the_ledger(config):
+    """The calibrated model's ledger: the best point's reading on the main sweep (here a short one), every model
+    claim judged with its fragility."""
+    from bearingrqa.claims import calibrated_model
+
+    config["model"]["sweep"].update(ric_start_um=10.0, ric_stop_um=50.0, ric_step_um=20.0, speeds_hz=[30.0])
+    config["model"]["integration"]["revolutions"] = 60  # one analysis window at 30 Hz
+    cs = ClaimSettings(**{**ClaimSettings.from_config(config).__dict__, "permutations": 50})
+    summary = {"best_reading": "printed_waviness",
+               "best_inputs": {**ModelFamilySettings.from_config(config).design().iloc[0][list(FAMILY_INPUTS)]}}
+    table, outcomes = calibrated_model(config, summary, cs)
+    assert list(table["id"]) == list(MODEL_CLAIMS)
+    assert set(table["robustness"]) <= {"robust", "fragile", "—"}
+    assert outcomes["M7"].verdict in {K.REPRODUCED, K.NOT_REPRODUCED, "indistinguishable from chance"}

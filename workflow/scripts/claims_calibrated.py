@@ -7,18 +7,7 @@ import json
 from pathlib import Path
 
 from bearingrqa.atomic import write_text
-from bearingrqa.claims import (
-    MODEL_CLAIMS,
-    ClaimData,
-    ClaimSettings,
-    ModelFamilySettings,
-    calibrated_point,
-    calibrated_settings,
-    evaluate,
-    ledger_records,
-    simulate_point,
-    write_ledger,
-)
+from bearingrqa.claims import ClaimSettings, calibrated_model, calibrated_point, ledger_records, write_ledger
 from bearingrqa.cube import provenance_attrs
 from bearingrqa.logs import setup_rule_logging
 
@@ -39,12 +28,8 @@ if not family["beyond_null"]:
     write_text(Path(stem + ".md"), f"# The calibrated model\n\nNot run: {why}.\n")
     log.info("not run: %s", why)
 else:
-    settings = ClaimSettings.from_params(cfg["claims"])
-    wide = calibrated_settings(cfg, ModelFamilySettings.from_config(cfg))
-    point = calibrated_point(family)
-    log.info("calibrated model at point %d: %s", family["best_point"], point)
-    evidence = simulate_point(cfg, point, wide, settings.permutations, settings.rng("model-evidence"))
-    table, outcomes = evaluate(ClaimData(model=evidence), settings, MODEL_CLAIMS, judge_fragility=True)
+    log.info("calibrated model at point %d: %s", family["best_point"], calibrated_point(family))
+    table, outcomes = calibrated_model(cfg, family, ClaimSettings.from_params(cfg["claims"]))
     write_ledger(ledger_records(table, outcomes), Path(stem), {**meta, "run": True})
     doc = json.loads(Path(stem + ".json").read_text())
     rows = [(cid, default.get(cid, {}).get("verdict", "—"), rec["verdict"]) for cid, rec in doc["claims"].items()]

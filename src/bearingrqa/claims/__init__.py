@@ -32,9 +32,9 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
     "ledger": ("COLUMNS", "RIG_INPUT", "circular", "counts", "evaluate", "evidence_class", "finding_counts", "findings",
         "ledger_records", "load_ledger", "merge_records", "p_or_interval", "registry_markdown", "rig_inputs",
         "robustness_counts", "section_key", "standing_counts", "write_ledger",),
-    "model_family": ("FIXED_MODE_HEAD_SAMPLES", "calibrated_point", "calibrated_settings", "gather", "judge_points",
-        "point_claims", "point_config", "points_dataset", "revolutions_for", "run_points", "simulate_point",
-        "simulate_points",),
+    "model_family": ("FIXED_MODE_HEAD_SAMPLES", "calibrated_model", "calibrated_point", "calibrated_settings", "gather",
+        "judge_points", "point_claims", "point_config", "points_dataset", "revolutions_for", "run_points",
+        "simulate_point", "simulate_points",),
     "family_analysis": ("HOLDING", "anchor", "best_point_null", "deciding_inputs", "family_summary", "family_table",
         "morris_indices",),
 })

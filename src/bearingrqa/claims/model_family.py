@@ -227,3 +227,14 @@ def calibrated_settings(config: dict[str, Any], settings: ModelFamilySettings) -
     return dataclasses.replace(settings, ric_um=tuple(float(r) for r in ric_values_um(model["sweep"])),
                                speeds_hz=tuple(float(s) for s in model["sweep"]["speeds_hz"]),
                                revolutions=int(model["integration"]["revolutions"]))
+
+
+def calibrated_model(config: dict[str, Any], summary: dict[str, Any], claim_settings: ClaimSettings
+                     ) -> tuple[pd.DataFrame, dict[str, K.Outcome]]:
+    """The calibrated model (target ``calibrated``): the model evidence of the family's best point on the main
+    sweep (:func:`calibrated_settings`), its model claims judged by the ledger with the fragility check, as the
+    default model's are: the ledger's table and outcomes."""
+    wide = calibrated_settings(config, ModelFamilySettings.from_config(config))
+    evidence = simulate_point(config, calibrated_point(summary), wide, claim_settings.permutations,
+                              claim_settings.rng("model-evidence"))
+    return evaluate(ClaimData(model=evidence), claim_settings, MODEL_CLAIMS, judge_fragility=True)
