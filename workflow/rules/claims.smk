@@ -76,7 +76,7 @@ rule model_family:
                           category="Claims"),
         morris_pdf="results/figures/claims_model_family_morris.pdf",
     params:  # the design and the claims' tolerances (without the strict and lenient readings)
-        model=pick("model", "damping", "mass_kg", "force_y_N"),
+        model=pick("model", "damping", "mass_kg", "force_y_N", "sweep"),  # the family's speeds: [] = the sweep's
         robustness=pick("robustness", "model_family", "alpha", "seed"),
         claims=claim_params(config, readings=False),
         **RESOLVED_SEED,
