@@ -2,7 +2,7 @@
 # 10-minute recordings as in the study (600 s x 1562.5 Hz = 937 500 samples), every 3000-sample window of
 # each (312 non-overlapping windows per recording, 93 600 in all for 300 recordings), and the full model
 # sweep of config/config.yaml (RIC 0.5...50 µm in 0.5 µm steps x 10...50 Hz, 100 revolutions).
-# Sized for a cluster (docs/cluster.md: ≈ 5.8 core-hours projected from measurements); run with
+# Sized for a cluster (docs/cluster.md: ≈ 5.9 core-hours projected from measurements); run with
 #   snakemake --workflow-profile profiles/slurm --configfile config/full.yaml
 experiment:
   batch: recording                   # one recording per job; the SLURM profile packs 25 into a group job
@@ -24,7 +24,7 @@ model:
     ric_stop_um: 50.0
     ric_step_um: 0.5
     speeds_hz: [10.0, 20.0, 30.0, 40.0, 50.0]
-robustness:                          # issue 29: the model family, 214 points (~22 s each: ≈ 1.3 core-h)
+robustness:                          # issue 29: the model family, 214 points (23 s each: 1.4 core-h, 43 min on 2 cores)
   model_family:                      # issue 29: r = 6 Morris trajectories in every structural reading: 6 x 9 + 6 x 9 +
                                      # 6 x 8 + 6 x 9 design points + 4 default points = 214 points, each a sweep of
                                      # 20 RIC at all five speeds over model.integration.revolutions (100)

@@ -82,7 +82,7 @@ rule model_family:
         **RESOLVED_SEED,
     threads: 1
     resources:
-        mem_mb=2000,
+        mem_mb=lambda wc: 1000 + 10 * len(FAMILY.design()),  # 1.75 GB measured at 214 points
         runtime=10,
     benchmark:
         "results/benchmarks/model_family.tsv"

@@ -37,4 +37,5 @@ else:
     text = Path(stem + ".md").read_text()
     write_text(Path(stem + ".md"), f"# The calibrated model beside the default\n\n| claim | default | calibrated |\n"
                                    f"|---|---|---|\n{side}\n\n{text}")
-    log.info("calibrated: %d of %d holding", sum(r[2] == "reproduced" for r in rows), len(rows))
+    log.info("calibrated: %d of %d model claims reproduced (default: %d)", sum(r[2] == "reproduced" for r in rows),
+             len(rows), sum(r[1] == "reproduced" for r in rows))
