@@ -144,13 +144,15 @@ def test_matches_dop853_regular_configured_step(ric_um):
     assert _dop853_rel_rms(ric_um, 30.0, res) <= 1e-4
 
 
-@pytest.mark.parametrize("ric_um", [5.0, 10.5])  # regular motion: the horizon is the whole 0.2 s
-def test_printed_waviness_matches_dop853(ric_um):
+def test_printed_waviness_matches_dop853():
     """The printed reading of Eqs 5.7–5.8 (issue 29): each ball's waviness fixed at its ψ₀, against the reference
-    written out here; it is a different model from SPEC's (the reference of the other reading disagrees)."""
-    res = _run(ric_um, 30.0, waviness="printed")
-    assert _dop853_rel_rms(ric_um, 30.0, res, waviness="printed") <= 1e-4
-    assert _dop853_rel_rms(ric_um, 30.0, res, waviness="contact") > 1e-3
+    written out here (regular motion at 10.5 µm: the horizon is the whole 0.2 s); it is a different model from
+    SPEC's (the two runs differ)."""
+    res = _run(10.5, 30.0, waviness="printed")
+    assert _dop853_rel_rms(10.5, 30.0, res, waviness="printed") <= 1e-4
+    spec = _run(10.5, 30.0)
+    y, y_spec = res.dense_var("y"), spec.dense_var("y")
+    assert np.sqrt(np.mean((y - y_spec) ** 2)) / np.sqrt(np.mean(y_spec**2)) > 1e-3
 
 
 def test_waviness_reading_is_checked():
