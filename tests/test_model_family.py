@@ -69,6 +69,7 @@ def test_design_has_a_morris_design_per_reading(config):
     pd.testing.assert_frame_equal(d, ModelFamilySettings.from_config(config).design())  # seeded
     parts = [s.part(k) for k in range(s.n_parts())]
     assert sorted(i for p in parts for i in p.index) == list(d.index)
+    assert s.size() == len(d) and [s.part_size(k) for k in range(s.n_parts())] == [len(p) for p in parts]
 
 
 def test_bad_family_values_name_the_key(config):

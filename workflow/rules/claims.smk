@@ -49,7 +49,7 @@ rule model_family_part:
     threads: 1
     resources:
         mem_mb=1000,
-        runtime=lambda wc: 5 + int(FAMILY_POINT_S * len(FAMILY.part(int(wc.part))) / 60),
+        runtime=lambda wc: 5 + int(FAMILY_POINT_S * FAMILY.part_size(int(wc.part)) / 60),
     benchmark:
         "results/benchmarks/model_family/part{part}.tsv"
     log:
@@ -82,7 +82,7 @@ rule model_family:
         **RESOLVED_SEED,
     threads: 1
     resources:
-        mem_mb=lambda wc: 1000 + 10 * len(FAMILY.design()),  # 1.75 GB measured at 214 points
+        mem_mb=lambda wc: 1000 + 10 * FAMILY.size(),  # 1.75 GB measured at 214 points
         runtime=10,
     benchmark:
         "results/benchmarks/model_family.tsv"

@@ -199,12 +199,21 @@ class ModelFamilySettings:
         free = self.free_inputs(reading)
         return {"num_vars": len(free), "names": free, "bounds": [box[n] for n in free]}
 
+    def size(self) -> int:
+        """The number of points of :meth:`design` without drawing it (no SALib at the workflow's parse time): each
+        reading's default point and its r (k + 1) trajectory points."""
+        return sum(1 + r * (len(self.free_inputs(reading)) + 1) * (r > 0) for reading, r in self.readings)
+
     def part(self, k: int) -> pd.DataFrame:
         """The points of job ``k`` of ``jobs`` (round robin)."""
         return self.design().iloc[k::self.jobs]
 
+    def part_size(self, k: int) -> int:
+        """The number of points of :meth:`part` ``k``, without drawing the design."""
+        return len(range(k, self.size(), self.jobs))
+
     def n_parts(self) -> int:
-        return min(self.jobs, len(self.design()))
+        return min(self.jobs, self.size())
 
 
 def family_defaults(model: dict[str, Any]) -> dict[str, float]:
