@@ -25,7 +25,8 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
         "rqa_roughness", "section_spread",),
     "registry": ("BEYOND", "CROSS_CLAIMS", "Chapter", "Claim", "ClaimData", "EVALUATION_ERRORS", "EVIDENCE", "EXP_OUT",
         "MODEL_OUT", "MODEL_RQA_OUT", "MON_OUT", "NEEDS", "NO_MODEL", "NO_MODEL_RQA", "PLACEHOLDER_TOLERANCE",
-        "PRINTED_10", "PRINTED_DT", "SCOPES", "SENS_OUT", "STUDY", "STUDY_BREAK_UM", "from_entry", "unmet_need",),
+        "PRINTED_10", "PRINTED_DT", "SCOPES", "SENS_OUT", "STUDY", "STUDY_BREAK_UM", "anchor", "from_entry",
+        "unmet_need",),
     "catalogue": ("MODEL_CLAIMS", "REGISTRY", "claim_order",),
     "fragility": ("BISECTIONS", "FRAGILE", "JUDGED", "ROBUST", "flip_value", "flips_text", "judge",
         "tolerance_fragility",),
@@ -35,6 +36,6 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
     "model_family": ("FIXED_MODE_HEAD_SAMPLES", "calibrated_model", "calibrated_point", "calibrated_settings", "gather",
         "judge_points", "point_claims", "point_config", "points_dataset", "revolutions_for", "run_points",
         "simulate_point", "simulate_points",),
-    "family_analysis": ("HOLDING", "anchor", "best_point_null", "deciding_inputs", "family_summary", "family_table",
+    "family_analysis": ("HOLDING", "best_point_null", "deciding_inputs", "family_summary", "family_table",
         "morris_indices",),
 })

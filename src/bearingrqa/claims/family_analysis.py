@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from bearingrqa.claims.registry import anchor
 from bearingrqa.claims.settings import FAMILY_INPUTS, ModelFamilySettings
 
 HOLDING = "claims holding"  # the Morris indices of the count, beside those of each claim's margin
@@ -40,12 +41,6 @@ def family_table(ds: xr.Dataset) -> pd.DataFrame:
     for k, cid in enumerate(ds["claim"].values):
         t[f"{cid}_met"] = met[:, k]
     return t
-
-
-def anchor(ds: xr.Dataset, reading: str) -> int | None:
-    """Position of a reading's default point (trajectory −1) in ``ds``, None if the design has none."""
-    hit = np.flatnonzero((ds["reading"].values == reading) & (ds["trajectory"].values == -1))
-    return int(hit[0]) if hit.size else None
 
 
 def morris_indices(ds: xr.Dataset, settings: ModelFamilySettings) -> pd.DataFrame:

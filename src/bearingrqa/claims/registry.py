@@ -236,3 +236,9 @@ def from_entry(entry: dict | None, s: ClaimSettings, met: bool | None = None, te
                   interval_what=entry.get("interval_what", ""), chance_text=level,
                   statistic_text=text or f"{entry.get('statistic', '')}: {num('observed'):.3g}")
     return K.finish(out, s.alpha)
+
+
+def anchor(ds: xr.Dataset, reading: str) -> int | None:
+    """Position of a reading's default point (trajectory −1) in ``ds``, None if the design has none."""
+    hit = np.flatnonzero((ds["reading"].values == reading) & (ds["trajectory"].values == -1))
+    return int(hit[0]) if hit.size else None

@@ -19,6 +19,7 @@ from bearingrqa.claims.registry import (
     Chapter,
     ClaimData,
     _rics,
+    anchor,
 )
 from bearingrqa.claims.settings import ClaimSettings
 
@@ -96,8 +97,6 @@ FAMILY_OUT = ("results/claims/model_family.nc",)
 
 def _anchors(d: ClaimData, reading: str) -> tuple[int, int] | None:
     """Positions of SPEC's and a reading's default points in the model family, None without both."""
-    from bearingrqa.claims.family_analysis import anchor
-
     fam = d.family
     if fam is None:
         return None
