@@ -297,9 +297,9 @@ def _accel_branching(x, y, vx, vy, ph, geo, ccl, prm):
 
 @pytest.mark.parametrize("gamma", [1.5, 10.0 / 9.0])
 def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
-    """The kernel visits only the balls in contact (one bit each): bit for bit the plain loop's forces, from no
-    ball to all 64 in contact."""
-    from bearingrqa.model.kernel import _accel, _ball_geometry
+    """The kernel's full contact test marks exactly the balls in contact (one bit each) and those near it, and
+    visiting only the marked balls gives bit for bit the plain loop's forces, from no ball to all 64 in contact."""
+    from bearingrqa.model.kernel import U0, _accel, _ball_geometry, _near_balls
 
     rng = np.random.default_rng(7)
     for n_balls in (26, 64):
@@ -315,10 +315,47 @@ def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
             ccl = rng.uniform(rng.choice([-200e-6, -5e-6, 35e-6]), 40e-6, n_balls)  # all, some or no balls touch
             x, y = rng.normal(0, 2e-5, 2)
             vx, vy = rng.normal(0, 1e-3, 2)
-            assert _accel(x, y, vx, vy, ph, geo, ccl, prm, gamma == 1.5) == _accel_branching(x, y, vx, vy, ph, geo,
-                                                                                               ccl, prm)
-            seen.add(int(np.sum(x * geo[0] + y * geo[1] - ccl - geo[2] - geo[3] > 0)))
+            gap = x * geo[0] + y * geo[1] - ccl - geo[2] - geo[3]
+            margin = 1e-6
+            balls, last = _near_balls(x, y, 0.0, geo, ccl, (U0, 0.0, 0.0, 0.0, np.inf), (margin, 1.0, 1.0, 1e-4))
+            assert [j for j in range(n_balls) if int(balls) >> j & 1] == list(np.flatnonzero(gap > 0))
+            assert [j for j in range(n_balls) if int(last[0]) >> j & 1] == list(np.flatnonzero(gap > -margin))
+            every = np.uint64(2**n_balls - 1)
+            for visit in (np.uint64(balls), np.uint64(last[0]), every):
+                assert _accel(x, y, vx, vy, ph, geo, ccl, prm, gamma == 1.5, visit) == _accel_branching(
+                    x, y, vx, vy, ph, geo, ccl, prm)
+            seen.add(int(np.sum(gap > 0)))
         assert min(seen) == 0 and max(seen) >= 3 * n_balls // 4
+
+
+def _pruning_cases():
+    """(params, simulate keywords): tight to wide clearances, slow and fast, the printed waviness, a non-Hertz
+    exponent, weak damping (the shaft loses and regains contact) and a rig-like awkward speed."""
+    printed = {**MODEL, "waviness": {**MODEL["waviness"], "angle": "printed"}}
+    weak = {**MODEL, "damping": {**MODEL["damping"], "c0_Ns_per_m": 20.0}}
+    soft = {**MODEL, "contact_exponent": 10.0 / 9.0}
+    short = dict(transient_s=0.05, revolutions=4, displacement=True, dense_stride=3)
+    for ric, speed in ((0.5, 50.0), (2.0, 10.0), (8.0, 30.0), (45.0, 50.0), (20.0, 19.87)):
+        yield params(ric, speed), short
+    yield ModelParams.from_config(printed, BEARING, 12.0, 40.0), short
+    yield ModelParams.from_config(weak, BEARING, 30.0, 20.0), short
+    yield ModelParams.from_config(soft, BEARING, 5.0, 30.0), short
+
+
+def test_contact_test_of_the_balls_near_contact_gives_the_bits_of_the_full_test():
+    """The kernel tests every ball only when the balls near contact may have changed (kernel._near_balls): every
+    output, bit for bit, is that of the plain RK4 that tests every ball at every stage (margin 0), also with a
+    margin 10x the default (fewer full tests). Failed once with the balls' motion, once with |x − x_r|, left out
+    of the bound."""
+    from bearingrqa.model.kernel import CONTACT_MARGIN_M
+
+    fields = ("acc_vertical", "acc_horizontal", "disp_vertical", "disp_horizontal", "poincare", "dense")
+    for p, kw in _pruning_cases():
+        plain = simulate(p, **kw, contact_margin_m=0.0)
+        for margin in (CONTACT_MARGIN_M, 10 * CONTACT_MARGIN_M):
+            pruned = simulate(p, **kw, contact_margin_m=margin)
+            for f in fields:
+                assert np.array_equal(getattr(pruned, f), getattr(plain, f), equal_nan=True), (p.ric_m, margin, f)
 
 
 def test_more_balls_than_contact_bits_is_refused():

@@ -13,6 +13,11 @@ formula (one complex multiplication); sin/cos of each ball angle then follow fro
 constants by angle addition too. No transcendental function is evaluated per step. The phasors
 are recomputed exactly from ``t = i h`` every ``resync_every`` steps (once per shaft revolution)
 so round-off cannot drift.
+
+RK4's four stages form one chain of dependent operations, so the step's time is the chain's latency: the contact
+test over every ball runs only when the balls near contact may have changed (:func:`_near_balls`), the
+recordings count steps instead of dividing, and the anti-aliasing filter sums its channels in one pass. Each of
+these computes the same floating-point operations in the same order as the plain loop: the same bits.
 """
 
 from __future__ import annotations
@@ -22,11 +27,13 @@ import math
 import numpy as np
 from numba import njit
 
-from bearingrqa._bits import U0, U1, cttz
+from bearingrqa._bits import U0, U1, cttz, popcount
 
 # phasor slots: 0 cage, 1 outer waviness, 2 inner waviness, 3 shaft
 _NPH = 4
 MAX_BALLS = 64  # the balls' contact bits fit one uint64
+CONTACT_MARGIN_M = 0.2e-6  # a ball whose gap is above −margin at a full contact test is re-tested until the next (m)
+NEAR_MAX = 10  # more balls than this near contact (a tight clearance): a full contact test at every stage
 
 
 @njit(cache=True, inline="always")
@@ -58,16 +65,51 @@ def _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo):
         geo[3, j] = uo * (swo[j] * co + cwo[j] * so)
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15):
-    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), ball terms ``geo`` (:func:`_ball_geometry`) and shaft
-    phasor ``ph[3]``.
+@njit(cache=True, inline="always")
+def _gap(x, y, geo, ccl, j):
+    """Ball j's Hertz deflection δ_j = x sin ψ_j + y cos ψ_j − c_j − w_i − w_o (m): in contact where > 0."""
+    return x * geo[0, j] + y * geo[1, j] - ccl[j] - geo[2, j] - geo[3, j]
 
-    Few balls touch at a time (1–3 of 26 in the study's sweep), so the contact test runs over all balls
-    without a branch, into one bit per ball of a uint64 (at most ``MAX_BALLS`` = 64, checked by ``simulate``),
-    and only the balls in contact are visited, in ball order: the forces add in the same order as in a loop
-    that branches on each ball, so the same bits.
+
+@njit(cache=True, inline="always")
+def _near_balls(x, y, t, geo, ccl, last, bounds):
+    """The balls to visit at (x, y) and time t (s), one bit per ball (at most ``MAX_BALLS`` = 64, checked by
+    ``simulate``): a superset of the balls whose :func:`_gap` is > 0.
+
+    Few balls touch at a time (1–3 of 26 in the study's sweep) and the gaps change slowly, so the test of every
+    ball runs only now and then. It gives the balls in contact and the set ``near`` of those whose gap is above
+    −margin at that reference point (x_r, y_r, t_r). Until a bound on how far any gap can have moved since then
+    reaches the margin, the set stands: a ball outside it had a gap <= −margin there and cannot have reached 0.
+    The bound is |x − x_r| + |y − y_r| (|sin ψ|, |cos ψ| <= 1), plus (|x_r| + |y_r|) |ω_c| |t − t_r| (the ball
+    angles move at ω_c), plus the waviness terms' largest rates U_i |ω_i| + U_o |ω_o| times |t − t_r|, plus a
+    slack for the round-off of both gaps and of the phasors (1e-9 of the magnitudes, some 10⁴ times the
+    round-off; ∞ when more than ``NEAR_MAX`` balls are near, so that the next call tests every ball again).
+
+    ``last`` = (near, x_r, y_r, t_r, slack) from the previous call; ``bounds`` = (margin, |ω_c|,
+    U_i |ω_i| + U_o |ω_o|, max c_j + U_i + U_o), in m and rad/s. Returns the balls to visit and ``last``.
     """
+    near, xr, yr, tr, slack = last
+    margin, rate_pos, rate_wav, size = bounds
+    bound = abs(x - xr) + abs(y - yr) + ((abs(xr) + abs(yr)) * rate_pos + rate_wav) * abs(t - tr) + slack
+    if bound < margin:
+        return near, last
+    contact = U0
+    cand = U0
+    for j in range(ccl.shape[0]):
+        d = _gap(x, y, geo, ccl, j)
+        contact |= np.uint64(d > 0.0) << np.uint64(j)
+        cand |= np.uint64(d > -margin) << np.uint64(j)
+    if popcount(cand) > NEAR_MAX:  # many balls near contact (a tight clearance): test every ball at every stage
+        return contact, (cand, x, y, t, np.inf)
+    return contact, (cand, x, y, t, 1e-9 * (abs(x) + abs(y) + size))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, cand):
+    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), ball terms ``geo`` (:func:`_ball_geometry`) and shaft
+    phasor ``ph[3]``: the balls of ``cand`` (:func:`_near_balls`) are visited in ball order and those with a gap
+    > 0 push, so the forces add in the same order as in a loop over every ball that branches on each: the same
+    bits."""
     m = prm[0]
     stiff = prm[1]
     gamma = prm[2]
@@ -78,39 +120,56 @@ def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15):
     unb = prm[9]          # m e ω_s²
     qx = 0.0
     qy = 0.0
-    contact = U0
-    for j in range(ccl.shape[0]):
-        d = x * geo[0, j] + y * geo[1, j] - ccl[j] - geo[2, j] - geo[3, j]
-        contact |= np.uint64(d > 0.0) << np.uint64(j)
-    while contact != U0:
-        j = cttz(contact)
-        contact &= contact - U1
-        spsi = geo[0, j]
-        cpsi = geo[1, j]
-        d = x * spsi + y * cpsi - ccl[j] - geo[2, j] - geo[3, j]   # the same expression: the same bits
-        if fast15:
-            q = stiff * d * math.sqrt(d)
-        else:
-            q = stiff * d**gamma
-        qx += q * spsi
-        qy += q * cpsi
+    while cand != U0:
+        j = cttz(cand)
+        cand &= cand - U1
+        d = _gap(x, y, geo, ccl, j)
+        if d > 0.0:
+            if fast15:
+                q = stiff * d * math.sqrt(d)
+            else:
+                q = stiff * d**gamma
+            qx += q * geo[0, j]
+            qy += q * geo[1, j]
     ax = (fx + unb * ph[3, 0] - cx * vx - qx) / m
     ay = (fy + unb * ph[3, 1] - cy * vy - qy) / m
     return ax, ay
 
 
 @njit(cache=True, inline="always")
-def _fir_at(taps, buf, slot):
-    """The FIR output whose window ends at ring slot ``slot``: taps[q] meets the sample of step i − q, in slot
-    (i − q) mod L, i.e. slots slot, slot − 1, …, 0, then L − 1, …, slot + 1 (two runs in the order q = 0 … L − 1, so
-    no modulo per tap, and the sum's order is fixed)."""
+def _fir_at(taps, buf, slot, out, nch):
+    """The FIR outputs of the first ``nch`` channels of the ring buffer ``buf`` (L × 4) whose window ends at slot
+    ``slot``: taps[q] meets the sample of step i − q, in slot (i − q) mod L, i.e. slots slot, slot − 1, …, 0, then
+    L − 1, …, slot + 1 (two runs in the order q = 0 … L − 1, so no modulo per tap). Each channel's sum runs in that
+    fixed order, so its bits do not depend on the others; the channels share one pass (one row of the buffer per
+    tap), so their chains of additions run side by side instead of one after another."""
     ntap = taps.shape[0]
-    acc = 0.0
-    for q in range(slot + 1):
-        acc += taps[q] * buf[slot - q]
-    for q in range(slot + 1, ntap):
-        acc += taps[q] * buf[slot - q + ntap]
-    return acc
+    a0 = 0.0
+    a1 = 0.0
+    a2 = 0.0
+    a3 = 0.0
+    if nch == 2:
+        for q in range(slot + 1):
+            a0 += taps[q] * buf[slot - q, 0]
+            a1 += taps[q] * buf[slot - q, 1]
+        for q in range(slot + 1, ntap):
+            a0 += taps[q] * buf[slot - q + ntap, 0]
+            a1 += taps[q] * buf[slot - q + ntap, 1]
+    else:
+        for q in range(slot + 1):
+            a0 += taps[q] * buf[slot - q, 0]
+            a1 += taps[q] * buf[slot - q, 1]
+            a2 += taps[q] * buf[slot - q, 2]
+            a3 += taps[q] * buf[slot - q, 3]
+        for q in range(slot + 1, ntap):
+            a0 += taps[q] * buf[slot - q + ntap, 0]
+            a1 += taps[q] * buf[slot - q + ntap, 1]
+            a2 += taps[q] * buf[slot - q + ntap, 2]
+            a3 += taps[q] * buf[slot - q + ntap, 3]
+        out[2] = a2
+        out[3] = a3
+    out[0] = a0
+    out[1] = a1
 
 
 @njit(cache=True, inline="always")
@@ -124,7 +183,8 @@ def _rotate(ph, rot, out):
 
 @njit(cache=True)
 def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_steps, resync_every,
-                  p_start, p_every, n_p, taps, decim, s_start, n_s, d_start, d_stride, n_d, disp=False):
+                  p_start, p_every, n_p, taps, decim, s_start, n_s, d_start, d_stride, n_d, disp=False,
+                  margin=CONTACT_MARGIN_M):
     """Fixed-step RK4 from t = 0 over ``n_steps`` steps of length ``h``.
 
     Records, at step indices i (t = i h):
@@ -152,52 +212,64 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         rot[k, 1] = math.sin(0.5 * h * omegas[k])
     ntap = taps.shape[0]
     half = (ntap - 1) // 2
-    bufx = np.zeros(ntap)
-    bufy = np.zeros(ntap)
-    bufdx = np.zeros(ntap if disp else 1)
-    bufdy = np.zeros(ntap if disp else 1)
+    nch = 4 if disp else 2
+    buf = np.zeros((ntap, 4))              # ring buffer of (ẍ, ÿ[, x, y]) at the last L steps
     poinc = np.full((n_p, 6), np.nan)
-    sens = np.full((n_s, 4 if disp else 2), np.nan)
+    sens = np.full((n_s, nch), np.nan)
     dense = np.full((n_d, 6), np.nan)
     x = state0[0]
     y = state0[1]
     vx = state0[2]
     vy = state0[3]
     hh = 0.5 * h
+    # the balls near contact and their reference point (see _near_balls): none yet, so the first test is a full one
+    last = (U0, 0.0, 0.0, 0.0, np.inf)
+    bounds = (margin, abs(omegas[0]), abs(ui) * abs(omegas[2]) + abs(uo) * abs(omegas[1]),
+              np.max(np.abs(ccl)) + abs(uo) + abs(ui))
+    # the next step index of each recording and of the phasor resync (counters: no integer division per step)
+    kp = 0
+    next_p = p_start if n_p > 0 else -1
+    kd = 0
+    next_d = d_start if n_d > 0 else -1
+    ks = 0
+    next_s = s_start + half if n_s > 0 else -1   # the step at which the window of output instant s_start completes
+    next_sync = 0
+    slot = -1
     for i in range(n_steps + 1):
-        if i % resync_every == 0:
+        if i == next_sync:
+            next_sync += resync_every
             t = i * h
             for k in range(_NPH):
                 a = omegas[k] * t
                 ph[k, 0] = math.cos(a)
                 ph[k, 1] = math.sin(a)
             _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo)
-        ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15)
+        t = i * h
+        balls, last = _near_balls(x, y, t, geo, ccl, last, bounds)
+        ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15,
+                          balls)
         # --- recording at t = i h
-        if n_p > 0 and i >= p_start and (i - p_start) % p_every == 0:
-            k = (i - p_start) // p_every
-            if k < n_p:
-                _store_state(poinc[k], x, y, vx, vy, ax1, ay1)
-        if n_d > 0 and i >= d_start and (i - d_start) % d_stride == 0:
-            k = (i - d_start) // d_stride
-            if k < n_d:
-                _store_state(dense[k], x, y, vx, vy, ax1, ay1)
+        if i == next_p:
+            _store_state(poinc[kp], x, y, vx, vy, ax1, ay1)
+            kp += 1
+            next_p = next_p + p_every if kp < n_p else -1
+        if i == next_d:
+            _store_state(dense[kd], x, y, vx, vy, ax1, ay1)
+            kd += 1
+            next_d = next_d + d_stride if kd < n_d else -1
         if n_s > 0:
-            slot = i % ntap
-            bufx[slot] = ax1
-            bufy[slot] = ay1
+            slot += 1
+            if slot == ntap:
+                slot = 0
+            buf[slot, 0] = ax1
+            buf[slot, 1] = ay1
             if disp:
-                bufdx[slot] = x
-                bufdy[slot] = y
-            ic = i - half                       # output instant whose window just completed
-            if ic >= s_start and (ic - s_start) % decim == 0:
-                k = (ic - s_start) // decim
-                if k < n_s:
-                    sens[k, 0] = _fir_at(taps, bufx, slot)
-                    sens[k, 1] = _fir_at(taps, bufy, slot)
-                    if disp:
-                        sens[k, 2] = _fir_at(taps, bufdx, slot)
-                        sens[k, 3] = _fir_at(taps, bufdy, slot)
+                buf[slot, 2] = x
+                buf[slot, 3] = y
+            if i == next_s:                     # the window of output instant i − (L−1)/2 just completed
+                _fir_at(taps, buf, slot, sens[ks], nch)
+                ks += 1
+                next_s = next_s + decim if ks < n_s else -1
         if i == n_steps:
             break
         # --- RK4 step from t to t + h
@@ -209,17 +281,23 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         y2 = y + hh * vy
         vx2 = vx + hh * ax1
         vy2 = vy + hh * ay1
-        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, geo_h, ccl, prm, fast15)
+        balls, last = _near_balls(x2, y2, t + hh, geo_h, ccl, last, bounds)
+        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, geo_h, ccl, prm, fast15,
+                          balls)
         x3 = x + hh * vx2
         y3 = y + hh * vy2
         vx3 = vx + hh * ax2
         vy3 = vy + hh * ay2
-        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, geo_h, ccl, prm, fast15)
+        balls, last = _near_balls(x3, y3, t + hh, geo_h, ccl, last, bounds)
+        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, geo_h, ccl, prm, fast15,
+                          balls)
         x4 = x + h * vx3
         y4 = y + h * vy3
         vx4 = vx + h * ax3
         vy4 = vy + h * ay3
-        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, geo_1, ccl, prm, fast15)
+        balls, last = _near_balls(x4, y4, t + h, geo_1, ccl, last, bounds)
+        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, geo_1, ccl, prm, fast15,
+                          balls)
         x += h / 6.0 * (vx + 2.0 * vx2 + 2.0 * vx3 + vx4)
         y += h / 6.0 * (vy + 2.0 * vy2 + 2.0 * vy3 + vy4)
         vx += h / 6.0 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4)

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import signal
 
-from bearingrqa.model.kernel import MAX_BALLS, integrate_rk4
+from bearingrqa.model.kernel import CONTACT_MARGIN_M, MAX_BALLS, integrate_rk4
 from bearingrqa.model.params import ModelParams
 
 # Anti-aliasing FIR (Kaiser-windowed sinc), applied inside the kernel at the step rate.
@@ -117,7 +117,8 @@ def initial_state(p: ModelParams) -> np.ndarray:
 def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int | None = 100,
              n_sensor: int | None = None, sensor_rate_hz: float = 1562.5, max_step_s: float = 10e-6,
              dense_stride: int = 0, sensor: bool = True, state0: np.ndarray | None = None,
-             fir_taps: np.ndarray | None = None, displacement: bool = False) -> SimulationResult:
+             fir_taps: np.ndarray | None = None, displacement: bool = False,
+             contact_margin_m: float = CONTACT_MARGIN_M) -> SimulationResult:
     """Integrate the model and return Poincaré, sensor-rate and (optionally) dense outputs.
 
     The record starts after the transient (rounded up to a whole number of revolutions when the
@@ -126,7 +127,9 @@ def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int 
     ``dense_stride`` > 0 also stores the full state every ``dense_stride`` steps over the record.
     ``sensor=False`` skips the sensor output (then the transient may be 0). ``state0`` overrides
     the initial (x, y, ẋ, ẏ). ``displacement=True`` also returns x and y at the sensor rate through the same
-    anti-aliasing filter (the accelerations are the same bits either way).
+    anti-aliasing filter (the accelerations are the same bits either way). ``contact_margin_m`` is the kernel's
+    margin of the balls near contact (m; 0: every ball tested at every RK4 stage, the plain loop): the same bits
+    at any margin, only the time changes.
     """
     p = params
     if p.n_balls > MAX_BALLS:
@@ -164,7 +167,7 @@ def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int 
     poinc, sens, dense = integrate_rk4(
         s0, prm, omegas, *consts, h, n_steps, n_rev_steps or 10_000,
         n_tr, n_rev_steps or 1, n_p, taps, plan.decimation, n_tr, n_sensor,
-        n_tr, max(dense_stride, 1), n_d, bool(displacement))
+        n_tr, max(dense_stride, 1), n_d, bool(displacement), float(contact_margin_m))
     t_tr = n_tr * h
     rev_period = 1.0 / p.speed_hz
     return SimulationResult(
