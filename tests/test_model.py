@@ -298,8 +298,9 @@ def _accel_branching(x, y, vx, vy, ph, geo, ccl, prm):
 @pytest.mark.parametrize("gamma", [1.5, 10.0 / 9.0])
 def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
     """The kernel's full contact test marks exactly the balls in contact (one bit each) and those near it, and
-    visiting only the marked balls gives bit for bit the plain loop's forces, from no ball to all 64 in contact."""
-    from bearingrqa.model.kernel import U0, _accel, _ball_geometry, _near_balls
+    visiting only the marked balls gives bit for bit the plain loop's forces, from no ball to all 64 in contact;
+    a mass that is a power of two (multiplied by its inverse) too."""
+    from bearingrqa.model.kernel import U0, _accel, _ball_geometry, _near_balls, exact_inverse
 
     rng = np.random.default_rng(7)
     for n_balls in (26, 64):
@@ -321,9 +322,11 @@ def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
             assert [j for j in range(n_balls) if int(balls) >> j & 1] == list(np.flatnonzero(gap > 0))
             assert [j for j in range(n_balls) if int(last[0]) >> j & 1] == list(np.flatnonzero(gap > -margin))
             every = np.uint64(2**n_balls - 1)
-            for visit in (np.uint64(balls), np.uint64(last[0]), every):
-                assert _accel(x, y, vx, vy, ph, geo, ccl, prm, gamma == 1.5, visit) == _accel_branching(
-                    x, y, vx, vy, ph, geo, ccl, prm)
+            for mass in (1.9, 2.0, 0.5):  # a power of two multiplies by 1/m: the same bits as dividing
+                prm[0] = mass
+                for visit in (np.uint64(balls), np.uint64(last[0]), every):
+                    assert _accel(x, y, vx, vy, ph, geo, ccl, prm, gamma == 1.5, exact_inverse(mass),
+                                  visit) == _accel_branching(x, y, vx, vy, ph, geo, ccl, prm)
             seen.add(int(np.sum(gap > 0)))
         assert min(seen) == 0 and max(seen) >= 3 * n_balls // 4
 

@@ -65,6 +65,13 @@ def _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo):
         geo[3, j] = uo * (swo[j] * co + cwo[j] * so)
 
 
+@njit(cache=True)
+def exact_inverse(m):
+    """1/m where it is exact (m a power of two: x × 1/m and x / m are then the same correctly rounded number),
+    else 0 (divide)."""
+    return 1.0 / m if math.frexp(m)[0] == 0.5 else 0.0
+
+
 @njit(cache=True, inline="always")
 def _gap(x, y, geo, ccl, j):
     """Ball j's Hertz deflection δ_j = x sin ψ_j + y cos ψ_j − c_j − w_i − w_o (m): in contact where > 0."""
@@ -105,11 +112,11 @@ def _near_balls(x, y, t, geo, ccl, last, bounds):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, cand):
-    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), ball terms ``geo`` (:func:`_ball_geometry`) and shaft
-    phasor ``ph[3]``: the balls of ``cand`` (:func:`_near_balls`) are visited in ball order and those with a gap
-    > 0 push, so the forces add in the same order as in a loop over every ball that branches on each: the same
-    bits."""
+def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m, cand):
+    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), ball terms ``geo`` (:func:`_ball_geometry`), shaft phasor
+    ``ph[3]`` and ``inv_m`` = :func:`exact_inverse` of the mass. The balls of ``cand`` (:func:`_near_balls`) are
+    visited in ball order and those with a gap > 0 push, so the forces add in the same order as in a loop over
+    every ball that branches on each: the same bits."""
     m = prm[0]
     stiff = prm[1]
     gamma = prm[2]
@@ -131,6 +138,8 @@ def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, cand):
                 q = stiff * d**gamma
             qx += q * geo[0, j]
             qy += q * geo[1, j]
+    if inv_m > 0.0:   # m a power of two: × 1/m is exact, so the same bits as ÷ m, with a shorter latency
+        return (fx + unb * ph[3, 0] - cx * vx - qx) * inv_m, (fy + unb * ph[3, 1] - cy * vy - qy) * inv_m
     ax = (fx + unb * ph[3, 0] - cx * vx - qx) / m
     ay = (fy + unb * ph[3, 1] - cy * vy - qy) / m
     return ax, ay
@@ -198,6 +207,7 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
     requested sample (the Python wrapper guarantees both).
     """
     fast15 = prm[2] == 1.5
+    inv_m = exact_inverse(prm[0])
     uo = prm[3]
     ui = prm[4]
     geo = np.empty((4, ca.shape[0]))      # ball terms at t (stage 1)
@@ -246,7 +256,7 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
             _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo)
         t = i * h
         balls, last = _near_balls(x, y, t, geo, ccl, last, bounds)
-        ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15,
+        ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m,
                           balls)
         # --- recording at t = i h
         if i == next_p:
@@ -282,21 +292,21 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         vx2 = vx + hh * ax1
         vy2 = vy + hh * ay1
         balls, last = _near_balls(x2, y2, t + hh, geo_h, ccl, last, bounds)
-        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, geo_h, ccl, prm, fast15,
+        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, geo_h, ccl, prm, fast15, inv_m,
                           balls)
         x3 = x + hh * vx2
         y3 = y + hh * vy2
         vx3 = vx + hh * ax2
         vy3 = vy + hh * ay2
         balls, last = _near_balls(x3, y3, t + hh, geo_h, ccl, last, bounds)
-        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, geo_h, ccl, prm, fast15,
+        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, geo_h, ccl, prm, fast15, inv_m,
                           balls)
         x4 = x + h * vx3
         y4 = y + h * vy3
         vx4 = vx + h * ax3
         vy4 = vy + h * ay3
         balls, last = _near_balls(x4, y4, t + h, geo_1, ccl, last, bounds)
-        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, geo_1, ccl, prm, fast15,
+        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, geo_1, ccl, prm, fast15, inv_m,
                           balls)
         x += h / 6.0 * (vx + 2.0 * vx2 + 2.0 * vx3 + vx4)
         y += h / 6.0 * (vy + 2.0 * vy2 + 2.0 * vy3 + vy4)
