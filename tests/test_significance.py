@@ -90,6 +90,54 @@ def test_batched_fits_equal_the_single_fit():
     np.testing.assert_array_equal(hit_mask(batch, CN), [is_hit(c, CN) for c in single])
 
 
+def _quadratic_fits_numpy(x, y):
+    """The vectorised numpy formulation the numba kernel of ``quadratic_fits`` replaced: its bitwise oracle."""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    ok = np.isfinite(x) & np.isfinite(y)
+    lo = np.where(ok, x, np.inf).min(axis=-1, keepdims=True)
+    hi = np.where(ok, x, -np.inf).max(axis=-1, keepdims=True)
+    with np.errstate(invalid="ignore"):
+        centre = np.where(np.isfinite(lo), 0.5 * (lo + hi), 0.0)
+        half = np.where(np.isfinite(lo) & (hi > lo), 0.5 * (hi - lo), 1.0)
+    t = np.where(ok, (x - centre) / half, 0.0)
+    w = ok.astype(float)
+    yw = np.where(ok, y, 0.0)
+    t2 = t * t
+    s0, s1, s2, s3, s4 = (w.sum(-1), (w * t).sum(-1), (w * t2).sum(-1), (w * t2 * t).sum(-1), (w * t2 * t2).sum(-1))
+    b0, b1, b2 = yw.sum(-1), (yw * t).sum(-1), (yw * t2).sum(-1)
+    a00, a01, a02 = s2 * s4 - s3 * s3, s2 * s3 - s1 * s4, s1 * s3 - s2 * s2
+    a11, a12, a22 = s0 * s4 - s2 * s2, s1 * s2 - s0 * s3, s0 * s2 - s1 * s1
+    det = s0 * a00 + s1 * a01 + s2 * a02
+    xs = np.sort(np.where(ok, x, np.nan), axis=-1)
+    distinct = ok.any(axis=-1) + (np.diff(xs, axis=-1) > 0).sum(axis=-1)
+    good = (distinct >= 3) & (det > 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        det = np.where(good, det, np.nan)
+        k0 = (a00 * b0 + a01 * b1 + a02 * b2) / det
+        k1 = (a01 * b0 + a11 * b1 + a12 * b2) / det
+        k2 = (a02 * b0 + a12 * b1 + a22 * b2) / det
+    c, h = centre[..., 0], half[..., 0]
+    return np.stack([k0 - k1 * c / h + k2 * c * c / (h * h), k1 / h - 2.0 * k2 * c / (h * h), k2 / (h * h)],
+                    axis=-1)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 6, 7, 8, 9, 16, 17, 130, 300])
+def test_batched_fits_are_the_bits_of_the_numpy_formulation(n):
+    """The kernel's sums are numpy's pairwise sums (sequential below 8 points, eight running sums up to 128, halves
+    above): the same coefficients bit for bit, with NaNs, repeated and single x. Failed once with the row's first
+    point added after the sum of the others, once with a plain sequential sum (n >= 9)."""
+    rng = np.random.default_rng(n)
+    x = rng.choice(RICS, size=(400, n)) + rng.normal(0, 1, (400, n)) * rng.integers(0, 2, (400, 1))
+    y = rng.normal(0, 1, (400, n)) * 10 ** rng.uniform(-3, 3, (400, 1)) + rng.uniform(-50, 50, (400, 1))
+    y[rng.random((400, n)) < 0.1] = np.nan
+    x[rng.random((400, n)) < 0.05] = np.nan
+    x[::9] = 20.0  # one distinct x
+    got = quadratic_fits(x.reshape(20, 20, n), y.reshape(20, 20, n))
+    assert got.shape == (20, 20, 3)
+    np.testing.assert_array_equal(got.reshape(400, 3), _quadratic_fits_numpy(x, y))
+    assert np.isfinite(got).any() or n < 3
+
+
 def test_noise_chance_reproduces_spec_reference_figures():
     rng = np.random.default_rng(2)
     middle = noise_hit_rate(np.array([16.0, 25.0, 32.0, 40.0]), CN, 40_000, rng, scatter_sd_um=1.0)

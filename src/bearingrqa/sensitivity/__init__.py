@@ -2,9 +2,9 @@
 clearance, per bearing and speed; a hit is a vertex in the normal class; the share of bearings hit is Table 7.10.
 
 Modules, in the data's order: ``settings`` (bases, fit names, table stems, :class:`SensitivitySettings`; light),
-``fits`` (one fit and many at once, vertex, hit), ``vertices`` (window statistics of the experiment cube and the
-whole analysis, :func:`analyse`), ``tables`` (the Table 7.10 analogues, the study's printed table and the two side
-by side).
+``fits`` (one fit and many at once, the latter in the numba kernel ``_fits``, vertex, hit), ``vertices`` (window
+statistics of the experiment cube and the whole analysis, :func:`analyse`), ``tables`` (the Table 7.10 analogues,
+the study's printed table and the two side by side).
 """
 
 from bearingrqa._faces import lazy_exports

@@ -8,6 +8,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from bearingrqa.sensitivity._fits import fit_rows
 from bearingrqa.sensitivity.settings import MIN_CLEARANCES
 
 #: A quadratic needs three points: fewer clearances overall ⇒ the analysis is skipped, fewer for one
@@ -66,37 +67,16 @@ def quadratic_fits(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """:func:`quadratic_fit` of every row at once: x and y broadcast to (..., n points); returns (..., 3)
     coefficients (c0, c1, c2), x in its own units, NaN where fewer than three distinct finite x remain.
 
-    Closed-form normal equations (Cramer's rule) on x centred and scaled to [−1, 1] per row, so a permutation
-    or bootstrap null of millions of 4- and 6-point fits needs no Python loop.
+    Closed-form normal equations (Cramer's rule) on x centred and scaled to [−1, 1] per row, row by row in a numba
+    kernel (:mod:`bearingrqa.sensitivity._fits`), so a permutation or bootstrap null of millions of 4- and 6-point
+    fits needs no Python loop and no temporaries.
     """
     x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-    ok = np.isfinite(x) & np.isfinite(y)
-    lo = np.where(ok, x, np.inf).min(axis=-1, keepdims=True)
-    hi = np.where(ok, x, -np.inf).max(axis=-1, keepdims=True)
-    with np.errstate(invalid="ignore"):
-        centre = np.where(np.isfinite(lo), 0.5 * (lo + hi), 0.0)
-        half = np.where(np.isfinite(lo) & (hi > lo), 0.5 * (hi - lo), 1.0)
-    t = np.where(ok, (x - centre) / half, 0.0)
-    w = ok.astype(float)
-    yw = np.where(ok, y, 0.0)
-    t2 = t * t
-    s0, s1, s2, s3, s4 = (w.sum(-1), (w * t).sum(-1), (w * t2).sum(-1), (w * t2 * t).sum(-1), (w * t2 * t2).sum(-1))
-    b0, b1, b2 = yw.sum(-1), (yw * t).sum(-1), (yw * t2).sum(-1)
-    # adjugate of the symmetric normal matrix [[s0, s1, s2], [s1, s2, s3], [s2, s3, s4]]
-    a00, a01, a02 = s2 * s4 - s3 * s3, s2 * s3 - s1 * s4, s1 * s3 - s2 * s2
-    a11, a12, a22 = s0 * s4 - s2 * s2, s1 * s2 - s0 * s3, s0 * s2 - s1 * s1
-    det = s0 * a00 + s1 * a01 + s2 * a02
-    xs = np.sort(np.where(ok, x, np.nan), axis=-1)
-    distinct = ok.any(axis=-1) + (np.diff(xs, axis=-1) > 0).sum(axis=-1)
-    good = (distinct >= MIN_CLEARANCES) & (det > 0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        det = np.where(good, det, np.nan)
-        k0 = (a00 * b0 + a01 * b1 + a02 * b2) / det
-        k1 = (a01 * b0 + a11 * b1 + a12 * b2) / det
-        k2 = (a02 * b0 + a12 * b1 + a22 * b2) / det
-    c, h = centre[..., 0], half[..., 0]
-    return np.stack([k0 - k1 * c / h + k2 * c * c / (h * h), k1 / h - 2.0 * k2 * c / (h * h), k2 / (h * h)],
-                    axis=-1)
+    n = x.shape[-1] if x.ndim else 0
+    if n == 0:
+        return np.full((*x.shape[:-1], 3), np.nan)
+    coef = fit_rows(np.ascontiguousarray(x).reshape(-1, n), np.ascontiguousarray(y).reshape(-1, n), MIN_CLEARANCES)
+    return coef.reshape(*x.shape[:-1], 3)
 
 
 def hit_mask(coef: np.ndarray, normal_range_um: tuple[float, float]) -> np.ndarray:
