@@ -31,10 +31,6 @@ class StepPlan:
         return self.steps_per_rev is not None
 
 
-def _is_int(v: float) -> bool:
-    return abs(v - round(v)) <= _RATIO_TOL * max(1.0, abs(v))
-
-
 def plan_steps(speed_hz: float, max_step_s: float, sensor_rate_hz: float, search_factor: float = 2.0) -> StepPlan:
     """Smallest n (steps per revolution) with h = 1/(f_s n) <= max_step and f_s n / sensor_rate integer.
 
@@ -46,10 +42,14 @@ def plan_steps(speed_hz: float, max_step_s: float, sensor_rate_hz: float, search
     M = ceil(1/(sensor_rate max_step)), and Poincaré samples are not available.
     """
     n_min = math.ceil(1.0 / (speed_hz * max_step_s) - _RATIO_TOL)
-    for n in range(n_min, int(search_factor * n_min) + 1):
-        ratio = speed_hz * n / sensor_rate_hz
-        if ratio >= 1.0 - _RATIO_TOL and _is_int(ratio):
-            return StepPlan(step_s=1.0 / (speed_hz * n), steps_per_rev=n, decimation=int(round(ratio)))
+    n = np.arange(n_min, int(search_factor * n_min) + 1)
+    ratio = speed_hz * n / sensor_rate_hz   # the same products and quotients as one n at a time, all at once
+    whole = np.abs(ratio - np.round(ratio)) <= _RATIO_TOL * np.maximum(1.0, np.abs(ratio))
+    fits = (ratio >= 1.0 - _RATIO_TOL) & whole
+    if fits.any():
+        k = int(np.argmax(fits))
+        return StepPlan(step_s=1.0 / (speed_hz * int(n[k])), steps_per_rev=int(n[k]),
+                        decimation=int(round(float(ratio[k]))))
     m = math.ceil(1.0 / (sensor_rate_hz * max_step_s) - _RATIO_TOL)
     return StepPlan(step_s=1.0 / (sensor_rate_hz * m), steps_per_rev=None, decimation=m)
 
