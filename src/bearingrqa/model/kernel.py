@@ -138,11 +138,11 @@ def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m, cand):
                 q = stiff * d**gamma
             qx += q * geo[0, j]
             qy += q * geo[1, j]
+    fx_net = fx + unb * ph[3, 0] - cx * vx - qx
+    fy_net = fy + unb * ph[3, 1] - cy * vy - qy
     if inv_m > 0.0:   # m a power of two: × 1/m is exact, so the same bits as ÷ m, with a shorter latency
-        return (fx + unb * ph[3, 0] - cx * vx - qx) * inv_m, (fy + unb * ph[3, 1] - cy * vy - qy) * inv_m
-    ax = (fx + unb * ph[3, 0] - cx * vx - qx) / m
-    ay = (fy + unb * ph[3, 1] - cy * vy - qy) / m
-    return ax, ay
+        return fx_net * inv_m, fy_net * inv_m
+    return fx_net / m, fy_net / m
 
 
 @njit(cache=True, inline="always")
@@ -246,15 +246,14 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
     next_sync = 0
     slot = -1
     for i in range(n_steps + 1):
+        t = i * h
         if i == next_sync:
             next_sync += resync_every
-            t = i * h
             for k in range(_NPH):
                 a = omegas[k] * t
                 ph[k, 0] = math.cos(a)
                 ph[k, 1] = math.sin(a)
             _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo)
-        t = i * h
         balls, last = _near_balls(x, y, t, geo, ccl, last, bounds)
         ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m,
                           balls)

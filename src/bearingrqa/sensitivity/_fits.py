@@ -110,9 +110,6 @@ def fit_rows(x, y, min_distinct):
     (rows, n) arrays; NaN where fewer than ``min_distinct`` distinct finite x remain or the system is singular."""
     rows, n = x.shape
     out = np.empty((rows, 3))
-    t = np.empty(n)
-    w = np.empty(n)
-    yw = np.empty(n)
     terms = np.empty((8, n))
     xs = np.empty(n)
     for r in range(rows):
@@ -134,18 +131,18 @@ def fit_rows(x, y, min_distinct):
         half = 0.5 * (hi - lo) if np.isfinite(lo) and hi > lo else 1.0
         for k in range(n):
             ok = np.isfinite(x[r, k]) and np.isfinite(y[r, k])
-            t[k] = (x[r, k] - centre) / half if ok else 0.0
-            w[k] = 1.0 if ok else 0.0
-            yw[k] = y[r, k] if ok else 0.0
-            t2 = t[k] * t[k]
-            terms[0, k] = w[k]
-            terms[1, k] = w[k] * t[k]
-            terms[2, k] = w[k] * t2
-            terms[3, k] = w[k] * t2 * t[k]
-            terms[4, k] = w[k] * t2 * t2
-            terms[5, k] = yw[k]
-            terms[6, k] = yw[k] * t[k]
-            terms[7, k] = yw[k] * t2
+            t = (x[r, k] - centre) / half if ok else 0.0
+            w = 1.0 if ok else 0.0
+            yw = y[r, k] if ok else 0.0
+            t2 = t * t
+            terms[0, k] = w
+            terms[1, k] = w * t
+            terms[2, k] = w * t2
+            terms[3, k] = w * t2 * t
+            terms[4, k] = w * t2 * t2
+            terms[5, k] = yw
+            terms[6, k] = yw * t
+            terms[7, k] = yw * t2
         s0 = _numpy_row_sum(terms[0])
         s1 = _numpy_row_sum(terms[1])
         s2 = _numpy_row_sum(terms[2])
