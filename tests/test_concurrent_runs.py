@@ -1,5 +1,6 @@
 """A shared folder is safe, and resume stays plain (issue 30): two runs started at once in one folder run each job
-once (the second stops at once with one line naming the first), and the lock of a run that is gone is cleared
+once (the second stops at once with one line naming the first) and make what a run alone makes (the suite's shared
+small run of config/test.yaml, tests/conftest.py), and the lock of a run that is gone is cleared
 (src/bearingrqa/runlock.py; the kill -9 resume itself is tests/test_resume.py)."""
 
 import contextlib
@@ -10,10 +11,12 @@ import socket
 import subprocess
 import sys
 import time
+from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
 import xarray as xr
+from snakemake_runs import snakemake
 
 from bearingrqa import runlock
 
@@ -28,15 +31,25 @@ def _checkout(repo, root):
     return [sys.executable, "-m", "snakemake", "-j1", TARGET, "--configfile", "config/test.yaml"]
 
 
-def test_two_runs_at_once_run_each_job_once(repo, tmp_path):
-    shared, single = tmp_path / "shared", tmp_path / "single"
+def _alone(repo, root):
+    """What the command does alone in a fresh folder (the dry run's jobs and the NetCDF files they make)."""
+    command = _checkout(repo, root)
+    proc = snakemake([*command[3:], "-n"], root)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    jobs = proc.stdout.split("Job stats:")[1].split("total")[1].split()[0]
+    outputs = [path for line in proc.stdout.splitlines() if line.startswith("    output: ")
+               for path in line.removeprefix("    output: ").split(", ")]
+    return int(jobs), sorted(Path(p) for p in outputs if p.endswith(".nc"))
+
+
+def test_two_runs_at_once_run_each_job_once(repo, tmp_path, small_run):
+    shared = tmp_path / "shared"
     command = _checkout(repo, shared)
-    _checkout(repo, single)
     runs = {}
-    for name, root in (("first", shared), ("second", shared), ("alone", single)):
+    for name in ("first", "second"):
         with open(tmp_path / f"{name}.log", "w") as log:
-            runs[name] = subprocess.Popen(command, cwd=root, stdout=log, stderr=subprocess.STDOUT)
-    first, second, alone = runs.values()
+            runs[name] = subprocess.Popen(command, cwd=shared, stdout=log, stderr=subprocess.STDOUT)
+    first, second = runs.values()
     ended, deadline = {}, time.monotonic() + 300
     while len(ended) < len(runs) and time.monotonic() < deadline:
         ended.update({run: time.monotonic() for run in runs.values() if run not in ended and run.poll() is not None})
@@ -45,7 +58,7 @@ def test_two_runs_at_once_run_each_job_once(repo, tmp_path):
         run.kill()
         run.wait()
     logs = {run: (tmp_path / f"{name}.log").read_text() for name, run in runs.items()}
-    assert alone.returncode == 0, logs[alone][-3000:]
+    alone_jobs, alone_files = _alone(repo, tmp_path / "single")  # a run alone made them in small_run (return code 0)
     assert sorted([first.returncode, second.returncode]) == [0, 1], (logs[first][-2000:], logs[second][-2000:])
     winner, loser = (first, second) if first.returncode == 0 else (second, first)
     refusal = [line for line in logs[loser].splitlines() if "another bearing-rqa run" in line]
@@ -53,13 +66,12 @@ def test_two_runs_at_once_run_each_job_once(repo, tmp_path):
     assert refusal[0].endswith(f" on host {socket.gethostname()}): wait for it to finish, or stop it")
     assert ended[loser] < ended[winner], "the second run must stop at once, not wait for the first"
     assert "Building DAG" not in logs[loser] and "Finished jobid" not in logs[loser]  # it ran no job
-    assert logs[winner].count("Finished jobid") == logs[alone].count("Finished jobid") == 4
+    assert logs[winner].count("Finished jobid") == alone_jobs == 4
     assert "4 of 4 steps (100%) done" in logs[winner]
     assert not (shared / runlock.OWNER_FILE).exists() and not (shared / runlock.SNAKEMAKE_LOCKS).exists()
-    files = sorted(p.relative_to(single) for p in (single / "results").rglob("*.nc"))
-    assert files and files == sorted(p.relative_to(shared) for p in (shared / "results").rglob("*.nc"))
-    for name in files:
-        with xr.open_dataset(shared / name) as a, xr.open_dataset(single / name) as b:
+    assert alone_files and alone_files == sorted(p.relative_to(shared) for p in (shared / "results").rglob("*.nc"))
+    for name in alone_files:
+        with xr.open_dataset(shared / name) as a, xr.open_dataset(small_run / name) as b:
             xr.testing.assert_identical(a, b)
 
 

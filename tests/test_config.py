@@ -1,11 +1,10 @@
 """Config validation: out-of-range values stop the run naming the key and the allowed range."""
 
 import copy
-import subprocess
-import sys
 
 import pytest
 import yaml
+from snakemake_runs import snakemake
 
 from bearingrqa.config import ConfigError, load_config, validate_config
 
@@ -69,10 +68,7 @@ def test_snakemake_stops_before_any_job(repo, tmp_path):
     """The Snakefile validates at start-up: a bad value aborts the dry run with the key in the message."""
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump({"recurrence": {"rate": 1.5}}))
-    proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "tables", "-n", "-j1", "--configfile", str(bad)],
-        cwd=repo, capture_output=True, text=True, timeout=120,
-    )
+    proc = snakemake(["tables", "-n", "-j1", "--configfile", str(bad)], repo, timeout=120)
     assert proc.returncode != 0
     out = proc.stdout + proc.stderr
     assert "recurrence.rate" in out and "0 < value ≤ 1" in out

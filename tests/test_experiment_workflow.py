@@ -4,22 +4,19 @@ run only what changed (checked with dry runs)."""
 
 import re
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
 import yaml
+from snakemake_runs import snakemake
 
 from bearingrqa.experiment import Thermistor, write_recording_csv
 
 
 def _snakemake(args, cwd):
-    proc = subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=900)
-    return proc
+    return snakemake(args, cwd, timeout=900)
 
 
 def _jobs(dry_run_output: str) -> dict[str, int]:

@@ -4,8 +4,6 @@ naming the file and the key (or column and line), leaving no cube; manifest labe
 monitoring features, where monitoring.target and monitoring.group can name them."""
 
 import shutil
-import subprocess
-import sys
 import warnings
 
 import h5py
@@ -17,6 +15,7 @@ import xarray as xr
 import yaml
 from nptdms import ChannelObject, TdmsWriter
 from scipy.io import wavfile
+from snakemake_runs import snakemake
 
 from bearingrqa.experiment import (
     RecordingError,
@@ -127,8 +126,7 @@ def data_set(data):
 
 
 def _snakemake(args, cwd, timeout=600):
-    return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=timeout)
+    return snakemake(args, cwd, timeout)
 
 
 def _scratch(repo, root):

@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import re
 import shutil
-import subprocess
-import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -21,6 +19,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from snakemake_runs import snakemake
 
 from bearingrqa.experiment import write_recording_csv
 
@@ -40,8 +39,7 @@ MEASURED = ["config/test.yaml", "config/measured.yaml"]
 
 
 def _snakemake(root: Path, *args: str) -> str:
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "--nolock", *args], cwd=root, capture_output=True,
-                          text=True, timeout=600)
+    proc = snakemake(["--nolock", *args], root)
     assert proc.returncode == 0, proc.stderr[-3000:]
     return proc.stdout + proc.stderr
 
@@ -131,14 +129,8 @@ def _check(root, configfiles, cases):
     return found
 
 
-@pytest.fixture(scope="module")
-def rig_run(repo, tmp_path_factory):
-    return _record(_checkout(repo, tmp_path_factory.mktemp("rig_run")), ["config/test.yaml"])
-
-
-@pytest.fixture(scope="module")
-def measured_run(repo, tmp_path_factory):
-    root = _checkout(repo, tmp_path_factory.mktemp("measured_run"))
+def _measured_checkout(repo, root):
+    root = _checkout(repo, root)
     data = root / "data"
     data.mkdir()
     t = np.arange(4000) / 1562.5
@@ -149,7 +141,27 @@ def measured_run(repo, tmp_path_factory):
         rows.append({"bearing": "X1", "ric_um": ric, "speed_hz": 30.0, "path": f"r{k}.csv"})
     pd.DataFrame(rows).to_csv(data / "manifest.csv", index=False)
     (root / "config" / "measured.yaml").write_text(yaml.safe_dump({"experiment": {"manifest": "data/manifest.csv"}}))
-    return _record(root, MEASURED)
+    return root
+
+
+@pytest.fixture(scope="module")
+def recorded(repo, tmp_path_factory):
+    """Both recorded runs, recorded side by side (`--touch` waits 0.1 s per job)."""
+    rig = _checkout(repo, tmp_path_factory.mktemp("rig_run"))
+    measured = _measured_checkout(repo, tmp_path_factory.mktemp("measured_run"))
+    with ThreadPoolExecutor(2) as pool:
+        runs = pool.map(lambda case: _record(*case), [(rig, ["config/test.yaml"]), (measured, MEASURED)])
+        return dict(zip(("rig", "measured"), runs, strict=True))
+
+
+@pytest.fixture(scope="module")
+def rig_run(recorded):
+    return recorded["rig"]
+
+
+@pytest.fixture(scope="module")
+def measured_run(recorded):
+    return recorded["measured"]
 
 
 def test_rig_mode_keys_rerun_only_their_branch(rig_run):

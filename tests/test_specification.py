@@ -8,12 +8,11 @@ jobs in the workflow."""
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 import xarray as xr
+from snakemake_runs import snakemake
 
 from bearingrqa.config import ConfigError
 from bearingrqa.robustness import (
@@ -252,8 +251,8 @@ def test_workflow_computes_only_the_rqa_choices_that_are_not_the_runs(repo, tmp_
         (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
 
     def dry(*extra):
-        proc = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--nolock", "robustness", "--configfile",
-                               "config/test.yaml", *extra], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        proc = snakemake(["-n", "--nolock", "robustness", "--configfile", "config/test.yaml", *extra], tmp_path,
+                         timeout=300)
         assert proc.returncode == 0, proc.stderr[-3000:]
         return proc.stdout
 

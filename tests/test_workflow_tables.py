@@ -1,17 +1,14 @@
 """End to end through Snakemake: the DAG dry-runs, and `snakemake tables` writes Table 6.7 and Tables 7.3–7.7."""
 
 import shutil
-import subprocess
-import sys
 
 import pandas as pd
 import pytest
+from snakemake_runs import snakemake
 
 
 def _snakemake(args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True, timeout=600
-    )
+    return snakemake(args, cwd, timeout=600)
 
 
 @pytest.fixture()
