@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import signal
 
 from bearingrqa.model.kernel import CONTACT_MARGIN_M, MAX_BALLS, integrate_rk4
 from bearingrqa.model.params import ModelParams
@@ -59,6 +58,8 @@ def antialias_fir(decimation: int, taps_per_phase: int = ANTIALIAS_TAPS_PER_PHAS
     """Linear-phase low-pass FIR for decimation by ``decimation`` (unit DC gain, odd length)."""
     if decimation == 1:
         return np.ones(1)
+    from scipy import signal  # here, not at import: ~1 s that the jobs which only read model results never need
+
     return signal.firwin(taps_per_phase * decimation + 1, cutoff / decimation, window=("kaiser", beta))
 
 

@@ -15,7 +15,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
+
+# scipy.spatial is imported inside false_nearest_neighbours: it costs ~0.3 s, and most jobs that import this
+# module (the RQA of windows whose τ and m are already estimated) never search neighbours
 
 FNN_CURVES = ("to_m", "full")
 FNN_LEAFSIZE = 64  # exact neighbours either way; 64 points a leaf queries ~20 % faster than 16 at d = 8…10
@@ -162,6 +164,8 @@ def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rt
     the added coordinates differ; distances below 1e-9 σ count as zero (rounding noise of exact repeats).
     With ``stop_below``, the search ends at the first d whose fraction is below it (later entries NaN).
     """
+    from scipy.spatial import cKDTree
+
     s = np.asarray(series, dtype=float)
     sigma = float(np.std(s))
     tiny = 1e-9 * sigma  # exact repeats (a sampled periodic signal) are true neighbours, not 0/0
