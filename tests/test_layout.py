@@ -276,10 +276,14 @@ def test_parsing_the_workflow_imports_no_heavy_library():
 def test_jobs_that_only_read_results_import_no_filter_or_tree_library():
     """The RQA of windows whose τ and m are known (rqa_batch, specification_rqa, model_rqa) and the jobs that read
     the model's results (bifurcation, figures) load neither scipy.spatial (the FNN's k-d tree, ~0.3 s a job) nor
-    scipy.signal (filters and the anti-aliasing FIR, ~1 s a job): both are imported where they are used."""
+    scipy.signal (filters and the anti-aliasing FIR, ~1 s a job), and the report notebooks' kernels and the pages
+    that use bearingrqa.report's helpers load no notebook machinery (papermill, nbconvert: ~0.6 s): each is
+    imported where it is used."""
+    heavy = ("scipy.signal", "scipy.spatial", "papermill", "nbconvert", "nbformat", "jupyter_client")
     code = "\n".join(["import sys", "from bearingrqa.experiment import model_rqa, rqa_windows_file",
                       "from bearingrqa.model import bifurcation_dataset, ric_values_um, simulate_sweep",
                       "from bearingrqa.rqa import EmbeddingSettings, estimate_embedding, rqa_windows",
-                      "print([m for m in ('scipy.signal', 'scipy.spatial') if m in sys.modules])"])
+                      "from bearingrqa.report import claim_box, claims_page_html, execute_notebook, export_html",
+                      f"print([m for m in {heavy!r} if m in sys.modules])"])
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]", out

@@ -14,14 +14,15 @@ import logging
 import os
 import tempfile
 from pathlib import Path
-from typing import Any
-
-import nbformat
-import papermill as pm
-from jupyter_client.manager import AsyncKernelManager
-from nbconvert import HTMLExporter
+from typing import TYPE_CHECKING, Any
 
 from bearingrqa.atomic import write_text
+
+if TYPE_CHECKING:
+    from jupyter_client.manager import AsyncKernelManager
+
+# papermill, jupyter_client, nbconvert and nbformat (~0.6 s) are imported by the functions that run or export a
+# notebook: the notebooks' own kernels and the claims and index pages import this module for its page helpers only
 
 #: messages with which nbclient/jupyter_client report a kernel that never came up
 KERNEL_START_FAILURES = ("Kernel died before replying to kernel_info", "Kernel didn't respond")
@@ -36,6 +37,7 @@ def is_kernel_start_failure(err: BaseException) -> bool:
 
 def _kernel_manager_class(stderr) -> type[AsyncKernelManager]:
     """An AsyncKernelManager whose kernel process writes its stderr to the open file ``stderr``."""
+    from jupyter_client.manager import AsyncKernelManager
 
     class StderrKernelManager(AsyncKernelManager):
         async def start_kernel(self, **kw: Any) -> None:
@@ -56,6 +58,8 @@ def execute_notebook(notebook: str | os.PathLike, output: str | os.PathLike, par
     that dies or hangs before it is ready is replaced by a fresh one, ``attempts`` kernels in all; any other
     failure (a cell raising, a timeout inside a cell) is raised at once.
     """
+    import papermill as pm
+
     log = log or _log
     if attempts < 1:
         raise ValueError(f"attempts must be >= 1, got {attempts}")
@@ -89,6 +93,9 @@ def _contents(fh) -> str:
 def export_html(executed: str | os.PathLike, html: str | os.PathLike) -> Path:
     """Convert the executed notebook ``executed`` to a standalone HTML page at ``html`` (code and prompts hidden;
     the .ipynb keeps the code); written atomically, returns the path."""
+    import nbformat
+    from nbconvert import HTMLExporter
+
     exporter = HTMLExporter(template_name="lab")
     exporter.exclude_input = True
     exporter.exclude_input_prompt = True
