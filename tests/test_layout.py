@@ -273,6 +273,19 @@ def test_parsing_the_workflow_imports_no_heavy_library():
     assert out.strip() == "[]", out
 
 
+FIGURE_AND_PAGE_IMPORTS = ("import bearingrqa.plots.experiment, bearingrqa.plots.model, bearingrqa.plots.sensitivity, "
+                           "bearingrqa.plots.specification, bearingrqa.plots.claims, bearingrqa.plots.monitoring\n"
+                           "from bearingrqa.claims import LEDGER_VERDICTS, VERDICT_COLOURS, section_key")
+
+
+def test_figures_and_pages_of_saved_results_load_no_kernel_compiler():
+    """The figure modules and the claims' page vocabulary load no numba (~0.4 s a job): the recurrence figures,
+    the integrator and the sensitivity fits import their kernels where they run them."""
+    code = f"import sys\n{FIGURE_AND_PAGE_IMPORTS}\nprint([m for m in ('numba', 'llvmlite') if m in sys.modules])"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]", out
+
+
 def test_jobs_that_only_read_results_import_no_filter_or_tree_library():
     """The RQA of windows whose τ and m are known (rqa_batch, specification_rqa, model_rqa) and the jobs that read
     the model's results (bifurcation, figures) load neither scipy.spatial (the FNN's k-d tree, ~0.3 s a job) nor

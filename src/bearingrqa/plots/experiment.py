@@ -30,7 +30,6 @@ from bearingrqa.plots.style import (
     quantifier_label,
     speed_colours,
 )
-from bearingrqa.rqa import delay_embed, recurrence_bits, unpack_rows
 
 
 # ---- Fig 7.16: ring temperatures ------------------------------------------------------------------------
@@ -142,6 +141,8 @@ def recurrence_of_window(window: np.ndarray, tau: int, m: int, rate: float = 0.0
     """(R, ε): the dense recurrence matrix of one window at the fixed recurrence rate (SPEC §8) or at a fixed
     ``epsilon``, the same ε as the RQA, with the Theiler band filled back in (pairs |i − j| < w with d_ij <= ε)
     for display."""
+    from bearingrqa.rqa import delay_embed, recurrence_bits, unpack_rows  # numba: only the recurrence figures
+
     emb = delay_embed(np.asarray(window, dtype=float), int(m), int(tau))
     bits, eps = recurrence_bits(emb, rate, norm, theiler, epsilon)
     R = unpack_rows(bits, emb.shape[0])

@@ -4,11 +4,15 @@ bifurcation diagrams (Figs 7.2–7.6), orbits and phase portraits (Figs 7.7–7.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import xarray as xr
 
-from bearingrqa.model import SimulationResult
 from bearingrqa.plots.style import apply_style, figure_title, plt
+
+if TYPE_CHECKING:  # an annotation only: the figures of saved results load no integrator (numba, scipy.signal)
+    from bearingrqa.model import SimulationResult
 
 UM = 1e6  # µm per metre
 apply_style()  # the workflow-wide figure style

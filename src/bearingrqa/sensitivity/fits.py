@@ -8,7 +8,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from bearingrqa.sensitivity._fits import fit_rows
 from bearingrqa.sensitivity.settings import MIN_CLEARANCES
 
 #: A quadratic needs three points: fewer clearances overall ⇒ the analysis is skipped, fewer for one
@@ -75,6 +74,8 @@ def quadratic_fits(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     n = x.shape[-1] if x.ndim else 0
     if n == 0:
         return np.full((*x.shape[:-1], 3), np.nan)
+    from bearingrqa.sensitivity._fits import fit_rows  # numba (~0.4 s): here, for the jobs that only read fits
+
     coef = fit_rows(np.ascontiguousarray(x).reshape(-1, n), np.ascontiguousarray(y).reshape(-1, n), MIN_CLEARANCES)
     return coef.reshape(*x.shape[:-1], 3)
 
