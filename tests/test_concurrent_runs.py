@@ -6,7 +6,6 @@ small run of config/test.yaml, tests/conftest.py), and the lock of a run that is
 import contextlib
 import json
 import os
-import shutil
 import socket
 import subprocess
 import sys
@@ -16,7 +15,7 @@ from types import SimpleNamespace
 
 import pytest
 import xarray as xr
-from snakemake_runs import snakemake
+from snakemake_runs import checkout, snakemake
 
 from bearingrqa import runlock
 
@@ -24,10 +23,7 @@ TARGET = "results/rqa/model.nc"  # four jobs of config/test.yaml: simulate, mode
 
 
 def _checkout(repo, root):
-    root.mkdir()
-    for name in ("Snakefile", "workflow", "config", "notebooks", "profiles"):
-        src = repo / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    checkout(root)  # with the default profile
     return [sys.executable, "-m", "snakemake", "-j1", TARGET, "--configfile", "config/test.yaml"]
 
 

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 import yaml
-from snakemake_runs import snakemake
+from snakemake_runs import checkout, snakemake
 
 from bearingrqa.experiment import Thermistor, write_recording_csv
 
@@ -42,9 +42,7 @@ def _recording(path, fs, seconds, f_shaft, seed, temperatures=True):
 def measured(repo, tmp_path_factory):
     """A temp checkout analysing a small 'measured' data set: 1 bearing, 2 clearances, one at 20 kHz."""
     root = tmp_path_factory.mktemp("measured")
-    for name in ("Snakefile", "workflow", "config"):
-        src = repo / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    checkout(root, ("Snakefile", "workflow", "config"))
     data = root / "data"
     data.mkdir()
     _recording(data / "a.csv", 1562.5, 4.0, 30.0, 1)

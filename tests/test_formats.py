@@ -3,7 +3,6 @@ through the real workflow the windows of the same samples written in the CSV sch
 naming the file and the key (or column and line), leaving no cube; manifest labels reach the cube and the
 monitoring features, where monitoring.target and monitoring.group can name them."""
 
-import shutil
 import warnings
 
 import h5py
@@ -15,7 +14,7 @@ import xarray as xr
 import yaml
 from nptdms import ChannelObject, TdmsWriter
 from scipy.io import wavfile
-from snakemake_runs import snakemake
+from snakemake_runs import checkout, snakemake
 
 from bearingrqa.experiment import (
     RecordingError,
@@ -130,9 +129,7 @@ def _snakemake(args, cwd, timeout=600):
 
 
 def _scratch(repo, root):
-    for name in ("Snakefile", "workflow", "config"):
-        src = repo / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    checkout(root, ("Snakefile", "workflow", "config"))
     (root / "data").mkdir()
 
 

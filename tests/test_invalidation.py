@@ -11,7 +11,6 @@ it) and once with a user manifest (measured data: no rig in the DAG)."""
 from __future__ import annotations
 
 import re
-import shutil
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -19,7 +18,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from snakemake_runs import snakemake
+from snakemake_runs import checkout, snakemake
 
 from bearingrqa.experiment import write_recording_csv
 
@@ -45,9 +44,7 @@ def _snakemake(root: Path, *args: str) -> str:
 
 
 def _checkout(repo: Path, root: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "notebooks"):
-        src = repo / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, root / name)
+    checkout(root, ("Snakefile", "workflow", "config", "notebooks"))
     return root
 
 

@@ -260,6 +260,13 @@ def test_no_exported_name_is_shadowed_by_a_submodule(stage):
 HEAVY = ("scipy.signal", "scipy.stats", "scipy.spatial", "xarray", "numba", "matplotlib", "netCDF4", "sklearn")
 
 
+def _loaded_after(imports: list[str], modules: tuple[str, ...]) -> list[str]:
+    """Which of ``modules`` a fresh interpreter has loaded after running the lines ``imports``."""
+    code = "\n".join([*imports, "import sys", f"print([m for m in {modules!r} if m in sys.modules])"])
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    return ast.literal_eval(out.strip())
+
+
 def test_parsing_the_workflow_imports_no_heavy_library():
     """What the Snakefile and the rule files import at parse time, run in a fresh interpreter, loads none of the
     heavy libraries (each costs 0.4–1.3 s on every snakemake call: dry runs, tests, cluster jobs)."""
@@ -268,22 +275,16 @@ def test_parsing_the_workflow_imports_no_heavy_library():
     for smk in [root / "Snakefile", *sorted((root / "workflow" / "rules").glob("*.smk"))]:
         lines += re.findall(r"^from bearingrqa[\w.]* import [^(\n]+$", smk.read_text(), re.M)
     assert len(lines) >= 8, lines
-    code = "\n".join([*lines, "import sys", f"print([m for m in {HEAVY!r} if m in sys.modules])"])
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]", out
-
-
-FIGURE_AND_PAGE_IMPORTS = ("import bearingrqa.plots.experiment, bearingrqa.plots.model, bearingrqa.plots.sensitivity, "
-                           "bearingrqa.plots.specification, bearingrqa.plots.claims, bearingrqa.plots.monitoring\n"
-                           "from bearingrqa.claims import LEDGER_VERDICTS, VERDICT_COLOURS, section_key")
+    assert _loaded_after(lines, HEAVY) == []
 
 
 def test_figures_and_pages_of_saved_results_load_no_kernel_compiler():
     """The figure modules and the claims' page vocabulary load no numba (~0.4 s a job): the recurrence figures,
     the integrator and the sensitivity fits import their kernels where they run them."""
-    code = f"import sys\n{FIGURE_AND_PAGE_IMPORTS}\nprint([m for m in ('numba', 'llvmlite') if m in sys.modules])"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]", out
+    imports = ["import bearingrqa.plots.experiment, bearingrqa.plots.model, bearingrqa.plots.sensitivity",
+               "import bearingrqa.plots.specification, bearingrqa.plots.claims, bearingrqa.plots.monitoring",
+               "from bearingrqa.claims import LEDGER_VERDICTS, VERDICT_COLOURS, section_key"]
+    assert _loaded_after(imports, ("numba", "llvmlite")) == []
 
 
 def test_jobs_that_only_read_results_import_no_filter_or_tree_library():
@@ -292,11 +293,9 @@ def test_jobs_that_only_read_results_import_no_filter_or_tree_library():
     scipy.signal (filters and the anti-aliasing FIR, ~1 s a job), and the report notebooks' kernels and the pages
     that use bearingrqa.report's helpers load no notebook machinery (papermill, nbconvert: ~0.6 s): each is
     imported where it is used."""
+    imports = ["from bearingrqa.experiment import model_rqa, rqa_windows_file",
+               "from bearingrqa.model import bifurcation_dataset, ric_values_um, simulate_sweep",
+               "from bearingrqa.rqa import EmbeddingSettings, estimate_embedding, rqa_windows",
+               "from bearingrqa.report import claim_box, claims_page_html, execute_notebook, export_html"]
     heavy = ("scipy.signal", "scipy.spatial", "papermill", "nbconvert", "nbformat", "jupyter_client")
-    code = "\n".join(["import sys", "from bearingrqa.experiment import model_rqa, rqa_windows_file",
-                      "from bearingrqa.model import bifurcation_dataset, ric_values_um, simulate_sweep",
-                      "from bearingrqa.rqa import EmbeddingSettings, estimate_embedding, rqa_windows",
-                      "from bearingrqa.report import claim_box, claims_page_html, execute_notebook, export_html",
-                      f"print([m for m in {heavy!r} if m in sys.modules])"])
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "[]", out
+    assert _loaded_after(imports, heavy) == []

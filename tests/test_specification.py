@@ -7,12 +7,10 @@ jobs in the workflow."""
 
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
 import pytest
 import xarray as xr
-from snakemake_runs import snakemake
+from snakemake_runs import checkout, snakemake
 
 from bearingrqa.config import ConfigError
 from bearingrqa.robustness import (
@@ -246,9 +244,7 @@ def test_rqa_of_a_choice_is_the_engines_and_lands_in_the_cube_layout(tmp_path):
 def test_workflow_computes_only_the_rqa_choices_that_are_not_the_runs(repo, tmp_path):
     """A dry run of the robustness target on config/test.yaml: one RQA job per extra choice (the run's own is the
     cube's), and a change of a fit choice reruns no RQA."""
-    for name in ("Snakefile", "workflow", "config", "notebooks"):
-        src = repo / name
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp_path / name)
+    checkout(tmp_path, ("Snakefile", "workflow", "config", "notebooks"))
 
     def dry(*extra):
         proc = snakemake(["-n", "--nolock", "robustness", "--configfile", "config/test.yaml", *extra], tmp_path,

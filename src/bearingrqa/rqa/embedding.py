@@ -16,9 +16,6 @@ from typing import Any
 
 import numpy as np
 
-# scipy.spatial is imported inside false_nearest_neighbours: it costs ~0.3 s, and most jobs that import this
-# module (the RQA of windows whose τ and m are already estimated) never search neighbours
-
 FNN_CURVES = ("to_m", "full")
 FNN_LEAFSIZE = 64  # exact neighbours either way; 64 points a leaf queries ~20 % faster than 16 at d = 8…10
 
@@ -164,7 +161,7 @@ def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rt
     the added coordinates differ; distances below 1e-9 σ count as zero (rounding noise of exact repeats).
     With ``stop_below``, the search ends at the first d whose fraction is below it (later entries NaN).
     """
-    from scipy.spatial import cKDTree
+    from scipy.spatial import cKDTree  # here: ~0.3 s that the RQA of windows with known τ, m never needs
 
     s = np.asarray(series, dtype=float)
     sigma = float(np.std(s))
