@@ -300,7 +300,7 @@ def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
     """The kernel's full contact test marks exactly the balls in contact (one bit each) and those near it, and
     visiting only the marked balls gives bit for bit the plain loop's forces, from no ball to all 64 in contact;
     a mass that is a power of two (multiplied by its inverse) too."""
-    from bearingrqa.model.kernel import U0, _accel, _ball_geometry, _near_balls, exact_inverse
+    from bearingrqa.model.kernel import U0, _accel, _ball, _near_balls, ball_constants, exact_inverse
 
     rng = np.random.default_rng(7)
     for n_balls in (26, 64):
@@ -311,21 +311,24 @@ def test_contact_bits_give_the_bits_of_a_branching_loop(gamma):
         for _ in range(300):
             ph = rng.normal(size=(4, 2))
             ph /= np.hypot(ph[:, :1], ph[:, 1:])
-            geo = np.empty((4, n_balls))
-            _ball_geometry(ph, *consts, prm[3], prm[4], geo)
+            bc = ball_constants(*consts, prm[3], prm[4])
+            geo = np.array([_ball(ph, bc, j) for j in range(n_balls)]).T  # the table the kernel no longer keeps
+            a_c, a_o, a_i = np.arctan2(ph[:3, 1], ph[:3, 0])            # the terms from their formulas
+            assert np.allclose(geo, [np.sin(a + a_c), np.cos(a + a_c), prm[4] * np.sin(28 * a + a_i),
+                                     prm[3] * np.sin(19 * a + 0.3 + a_o)], rtol=0, atol=1e-12)
             ccl = rng.uniform(rng.choice([-200e-6, -5e-6, 35e-6]), 40e-6, n_balls)  # all, some or no balls touch
             x, y = rng.normal(0, 2e-5, 2)
             vx, vy = rng.normal(0, 1e-3, 2)
             gap = x * geo[0] + y * geo[1] - ccl - geo[2] - geo[3]
             margin = 1e-6
-            balls, last = _near_balls(x, y, 0.0, geo, ccl, (U0, 0.0, 0.0, 0.0, np.inf), (margin, 1.0, 1.0, 1e-4))
+            balls, last = _near_balls(x, y, 0.0, ph, bc, ccl, (U0, 0.0, 0.0, 0.0, np.inf), (margin, 1.0, 1.0, 1e-4))
             assert [j for j in range(n_balls) if int(balls) >> j & 1] == list(np.flatnonzero(gap > 0))
             assert [j for j in range(n_balls) if int(last[0]) >> j & 1] == list(np.flatnonzero(gap > -margin))
             every = np.uint64(2**n_balls - 1)
             for mass in (1.9, 2.0, 0.5):  # a power of two multiplies by 1/m: the same bits as dividing
                 prm[0] = mass
                 for visit in (np.uint64(balls), np.uint64(last[0]), every):
-                    assert _accel(x, y, vx, vy, ph, geo, ccl, prm, gamma == 1.5, exact_inverse(mass),
+                    assert _accel(x, y, vx, vy, ph, bc, ccl, prm, gamma == 1.5, exact_inverse(mass),
                                   visit) == _accel_branching(x, y, vx, vy, ph, geo, ccl, prm)
             seen.add(int(np.sum(gap > 0)))
         assert min(seen) == 0 and max(seen) >= 3 * n_balls // 4

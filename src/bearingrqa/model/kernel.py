@@ -15,7 +15,8 @@ are recomputed exactly from ``t = i h`` every ``resync_every`` steps (once per s
 so round-off cannot drift.
 
 RK4's four stages form one chain of dependent operations, so the step's time is the chain's latency: the contact
-test over every ball runs only when the balls near contact may have changed (:func:`_near_balls`), the
+test over every ball runs only when the balls near contact may have changed (:func:`_near_balls`), the balls'
+terms are computed for the balls a stage visits (:func:`_ball`), the
 recordings count steps instead of dividing, and the anti-aliasing filter sums its channels in one pass. Each of
 these computes the same floating-point operations in the same order as the plain loop: the same bits.
 """
@@ -27,13 +28,12 @@ import math
 import numpy as np
 from numba import njit
 
-from bearingrqa._bits import U0, U1, cttz, popcount
+from bearingrqa._bits import U0, U1, cttz
 
 # phasor slots: 0 cage, 1 outer waviness, 2 inner waviness, 3 shaft
 _NPH = 4
 MAX_BALLS = 64  # the balls' contact bits fit one uint64
 CONTACT_MARGIN_M = 0.2e-6  # a ball whose gap is above −margin at a full contact test is re-tested until the next (m)
-NEAR_MAX = 10  # more balls than this near contact (a tight clearance): a full contact test at every stage
 
 
 @njit(cache=True, inline="always")
@@ -47,22 +47,11 @@ def _store_state(row, x, y, vx, vy, ax, ay):
     row[5] = ay
 
 
-@njit(cache=True, inline="always")
-def _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo):
-    """The per-ball terms at phasors ``ph`` = [cos θ_k, sin θ_k]: ``geo[0]`` = sin ψ_j, ``geo[1]`` = cos ψ_j,
-    ``geo[2]`` = inner waviness w_i, ``geo[3]`` = outer waviness w_o (m). They depend on time alone, so RK4's
-    stages 2 and 3 share one set, and stage 4's set is the next step's stage 1."""
-    cth = ph[0, 0]
-    sth = ph[0, 1]
-    co = ph[1, 0]
-    so = ph[1, 1]
-    ci = ph[2, 0]
-    si = ph[2, 1]
-    for j in range(ca.shape[0]):
-        geo[0, j] = sa[j] * cth + ca[j] * sth
-        geo[1, j] = ca[j] * cth - sa[j] * sth
-        geo[2, j] = ui * (swi[j] * ci + cwi[j] * si)
-        geo[3, j] = uo * (swo[j] * co + cwo[j] * so)
+@njit(cache=True)
+def ball_constants(ca, sa, cwo, swo, cwi, swi, uo, ui):
+    """The per-ball constants of :func:`_ball` (8 × n): cos, sin of the ball offsets A_j of the cage, outer and
+    inner phasors, then the waviness amplitudes U_o, U_i (m) repeated per ball."""
+    return np.stack((ca, sa, cwo, swo, cwi, swi, np.full_like(ca, uo), np.full_like(ca, ui)))
 
 
 @njit(cache=True)
@@ -73,13 +62,32 @@ def exact_inverse(m):
 
 
 @njit(cache=True, inline="always")
-def _gap(x, y, geo, ccl, j):
-    """Ball j's Hertz deflection δ_j = x sin ψ_j + y cos ψ_j − c_j − w_i − w_o (m): in contact where > 0."""
-    return x * geo[0, j] + y * geo[1, j] - ccl[j] - geo[2, j] - geo[3, j]
+def _ball(ph, bc, j):
+    """Ball j's terms at phasors ``ph`` = [cos θ_k, sin θ_k] and constants ``bc`` (:func:`ball_constants`):
+    (sin ψ_j, cos ψ_j, inner waviness w_i, outer waviness w_o (m)).
+
+    Computed where a stage needs them, for the balls it visits only, and not tabled for every ball at each
+    instant: the table's stores made each step wait on memory, and most of it was never read (1–3 of 26 balls
+    touch). The same expressions, so the same bits as the table (RK4's stages 2 and 3 compute them twice)."""
+    cth = ph[0, 0]
+    sth = ph[0, 1]
+    sp = bc[1, j] * cth + bc[0, j] * sth
+    cp = bc[0, j] * cth - bc[1, j] * sth
+    wi = bc[7, j] * (bc[5, j] * ph[2, 0] + bc[4, j] * ph[2, 1])
+    wo = bc[6, j] * (bc[3, j] * ph[1, 0] + bc[2, j] * ph[1, 1])
+    return sp, cp, wi, wo
 
 
 @njit(cache=True, inline="always")
-def _near_balls(x, y, t, geo, ccl, last, bounds):
+def _gap(x, y, ph, bc, ccl, j):
+    """Ball j's Hertz deflection δ_j = x sin ψ_j + y cos ψ_j − c_j − w_i − w_o (m), in contact where > 0, with
+    sin ψ_j and cos ψ_j."""
+    sp, cp, wi, wo = _ball(ph, bc, j)
+    return x * sp + y * cp - ccl[j] - wi - wo, sp, cp
+
+
+@njit(cache=True, inline="always")
+def _near_balls(x, y, t, ph, bc, ccl, last, bounds):
     """The balls to visit at (x, y) and time t (s), one bit per ball (at most ``MAX_BALLS`` = 64, checked by
     ``simulate``): a superset of the balls whose :func:`_gap` is > 0.
 
@@ -90,7 +98,8 @@ def _near_balls(x, y, t, geo, ccl, last, bounds):
     The bound is |x − x_r| + |y − y_r| (|sin ψ|, |cos ψ| <= 1), plus (|x_r| + |y_r|) |ω_c| |t − t_r| (the ball
     angles move at ω_c), plus the waviness terms' largest rates U_i |ω_i| + U_o |ω_o| times |t − t_r|, plus a
     slack for the round-off of both gaps and of the phasors (1e-9 of the magnitudes, some 10⁴ times the
-    round-off; ∞ when more than ``NEAR_MAX`` balls are near, so that the next call tests every ball again).
+    round-off). At a tight clearance most balls are near, and the set is still kept: the test of every ball
+    costs more than visiting them (their terms are computed per visit, :func:`_ball`).
 
     ``last`` = (near, x_r, y_r, t_r, slack) from the previous call; ``bounds`` = (margin, |ω_c|,
     U_i |ω_i| + U_o |ω_o|, max c_j + U_i + U_o), in m and rad/s. Returns the balls to visit and ``last``.
@@ -103,20 +112,18 @@ def _near_balls(x, y, t, geo, ccl, last, bounds):
     contact = U0
     cand = U0
     for j in range(ccl.shape[0]):
-        d = _gap(x, y, geo, ccl, j)
+        d, _, _ = _gap(x, y, ph, bc, ccl, j)
         contact |= np.uint64(d > 0.0) << np.uint64(j)
         cand |= np.uint64(d > -margin) << np.uint64(j)
-    if popcount(cand) > NEAR_MAX:  # many balls near contact (a tight clearance): test every ball at every stage
-        return contact, (cand, x, y, t, np.inf)
     return contact, (cand, x, y, t, 1e-9 * (abs(x) + abs(y) + size))
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m, cand):
-    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), ball terms ``geo`` (:func:`_ball_geometry`), shaft phasor
-    ``ph[3]`` and ``inv_m`` = :func:`exact_inverse` of the mass. The balls of ``cand`` (:func:`_near_balls`) are
-    visited in ball order and those with a gap > 0 push, so the forces add in the same order as in a loop over
-    every ball that branches on each: the same bits."""
+def _accel(x, y, vx, vy, ph, bc, ccl, prm, fast15, inv_m, cand):
+    """Accelerations (ẍ, ÿ) at state (x, y, ẋ, ẏ), phasors ``ph`` (the shaft's ``ph[3]``), ball constants
+    ``bc`` (:func:`ball_constants`) and ``inv_m`` = :func:`exact_inverse` of the mass. The balls of ``cand``
+    (:func:`_near_balls`) are visited in ball order and those with a gap > 0 push, so the forces add in the same
+    order as in a loop over every ball that branches on each: the same bits."""
     m = prm[0]
     stiff = prm[1]
     gamma = prm[2]
@@ -130,14 +137,14 @@ def _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m, cand):
     while cand != U0:
         j = cttz(cand)
         cand &= cand - U1
-        d = _gap(x, y, geo, ccl, j)
+        d, sp, cp = _gap(x, y, ph, bc, ccl, j)
         if d > 0.0:
             if fast15:
                 q = stiff * d * math.sqrt(d)
             else:
                 q = stiff * d**gamma
-            qx += q * geo[0, j]
-            qy += q * geo[1, j]
+            qx += q * sp
+            qy += q * cp
     fx_net = fx + unb * ph[3, 0] - cx * vx - qx
     fy_net = fy + unb * ph[3, 1] - cy * vy - qy
     if inv_m > 0.0:   # m a power of two: × 1/m is exact, so the same bits as ÷ m, with a shorter latency
@@ -210,9 +217,7 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
     inv_m = exact_inverse(prm[0])
     uo = prm[3]
     ui = prm[4]
-    geo = np.empty((4, ca.shape[0]))      # ball terms at t (stage 1)
-    geo_h = np.empty((4, ca.shape[0]))    # at t + h/2 (stages 2 and 3)
-    geo_1 = np.empty((4, ca.shape[0]))    # at t + h (stage 4; copied to geo for the next step)
+    bc = ball_constants(ca, sa, cwo, swo, cwi, swi, uo, ui)
     ph = np.empty((_NPH, 2))
     ph_h = np.empty((_NPH, 2))
     ph_1 = np.empty((_NPH, 2))
@@ -253,9 +258,8 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
                 a = omegas[k] * t
                 ph[k, 0] = math.cos(a)
                 ph[k, 1] = math.sin(a)
-            _ball_geometry(ph, ca, sa, cwo, swo, cwi, swi, uo, ui, geo)
-        balls, last = _near_balls(x, y, t, geo, ccl, last, bounds)
-        ax1, ay1 = _accel(x, y, vx, vy, ph, geo, ccl, prm, fast15, inv_m,
+        balls, last = _near_balls(x, y, t, ph, bc, ccl, last, bounds)
+        ax1, ay1 = _accel(x, y, vx, vy, ph, bc, ccl, prm, fast15, inv_m,
                           balls)
         # --- recording at t = i h
         if i == next_p:
@@ -284,28 +288,26 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         # --- RK4 step from t to t + h
         _rotate(ph, rot, ph_h)
         _rotate(ph_h, rot, ph_1)
-        _ball_geometry(ph_h, ca, sa, cwo, swo, cwi, swi, uo, ui, geo_h)
-        _ball_geometry(ph_1, ca, sa, cwo, swo, cwi, swi, uo, ui, geo_1)
         x2 = x + hh * vx
         y2 = y + hh * vy
         vx2 = vx + hh * ax1
         vy2 = vy + hh * ay1
-        balls, last = _near_balls(x2, y2, t + hh, geo_h, ccl, last, bounds)
-        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, geo_h, ccl, prm, fast15, inv_m,
+        balls, last = _near_balls(x2, y2, t + hh, ph_h, bc, ccl, last, bounds)
+        ax2, ay2 = _accel(x2, y2, vx2, vy2, ph_h, bc, ccl, prm, fast15, inv_m,
                           balls)
         x3 = x + hh * vx2
         y3 = y + hh * vy2
         vx3 = vx + hh * ax2
         vy3 = vy + hh * ay2
-        balls, last = _near_balls(x3, y3, t + hh, geo_h, ccl, last, bounds)
-        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, geo_h, ccl, prm, fast15, inv_m,
+        balls, last = _near_balls(x3, y3, t + hh, ph_h, bc, ccl, last, bounds)
+        ax3, ay3 = _accel(x3, y3, vx3, vy3, ph_h, bc, ccl, prm, fast15, inv_m,
                           balls)
         x4 = x + h * vx3
         y4 = y + h * vy3
         vx4 = vx + h * ax3
         vy4 = vy + h * ay3
-        balls, last = _near_balls(x4, y4, t + h, geo_1, ccl, last, bounds)
-        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, geo_1, ccl, prm, fast15, inv_m,
+        balls, last = _near_balls(x4, y4, t + h, ph_1, bc, ccl, last, bounds)
+        ax4, ay4 = _accel(x4, y4, vx4, vy4, ph_1, bc, ccl, prm, fast15, inv_m,
                           balls)
         x += h / 6.0 * (vx + 2.0 * vx2 + 2.0 * vx3 + vx4)
         y += h / 6.0 * (vy + 2.0 * vy2 + 2.0 * vy3 + vy4)
@@ -314,7 +316,4 @@ def integrate_rk4(state0, prm, omegas, ca, sa, cwo, swo, cwi, swi, ccl, h, n_ste
         for k in range(_NPH):
             ph[k, 0] = ph_1[k, 0]
             ph[k, 1] = ph_1[k, 1]
-        for k in range(4):                  # a copy, not a swap of the arrays: ~10 % faster (aliasing)
-            for j in range(ca.shape[0]):
-                geo[k, j] = geo_1[k, j]
     return poinc, sens, dense
