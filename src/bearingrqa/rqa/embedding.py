@@ -17,7 +17,11 @@ from typing import Any
 import numpy as np
 
 FNN_CURVES = ("to_m", "full")
-FNN_LEAFSIZE = 64  # exact neighbours either way; 64 points a leaf queries ~20 % faster than 16 at d = 8…10
+# the FNN's k-d tree: exact neighbours with any leaf size and split rule, so only the time changes. Over the 300
+# recordings of the default run, 32 points a leaf split at the midpoint (balanced_tree=False) took 78 s against 88 s
+# for 64 at the median, with the same curves, τ and m
+FNN_LEAFSIZE = 32
+FNN_BALANCED_TREE = False
 
 
 @dataclass(frozen=True)
@@ -172,7 +176,7 @@ def false_nearest_neighbours(series: np.ndarray, tau: int, max_dim: int = 10, rt
         if n_pts < 3:
             break
         emb = np.stack([s[k * tau : k * tau + n_pts] for k in range(d)], axis=1)
-        dist, nn = cKDTree(emb, leafsize=FNN_LEAFSIZE).query(emb, k=2)
+        dist, nn = cKDTree(emb, leafsize=FNN_LEAFSIZE, balanced_tree=FNN_BALANCED_TREE).query(emb, k=2)
         # k=2 returns the point itself first unless it has exact duplicates; take the first other index
         self_first = nn[:, 0] == np.arange(n_pts)
         rd = np.where(self_first, dist[:, 1], dist[:, 0])
