@@ -21,7 +21,7 @@ from pathlib import Path
 import pandas as pd
 from _scratch import job_peaks, library_env, machine, scratch_workflow
 
-COPIED = ("Snakefile", "workflow", "config", "notebooks")
+COPIED = ("Snakefile", "workflow", "config", "notebooks", "profiles")  # profiles/default: what the plain command reads
 
 
 def job_times(root: Path) -> pd.DataFrame:

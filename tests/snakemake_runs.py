@@ -192,8 +192,7 @@ def session_folder(tmp_path_factory) -> Path:
     return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
 
 
-def shared_run(tmp_path_factory, name: str, args: list[str], names=("Snakefile", "workflow", "config", "notebooks")
-               ) -> Path:
+def shared_run(tmp_path_factory, name: str, args: list[str], names=WORKFLOW) -> Path:
     """``snakemake ARGS`` in a checkout of the workflow's files ``names``, run once per test run (the first test
     process to ask runs it, the others wait for it); the folder, which its users must not change (they change a
     :func:`copy_run`)."""

@@ -21,12 +21,12 @@ def _windows(root):
     return sorted(p.relative_to(root) for p in (root / "results" / "windows").rglob("*.nc"))
 
 
-def _killable(repo, small_run, root):
-    """A copy of the small run (with the default profile) whose checks and windows are removed: the command reruns
-    a validate and a prepare job per bearing, one job at a time, so that a kill lands between jobs and inside one
-    (validated, one batch's windows being written, the other batch's not begun: some always left)."""
+def _killable(small_run, root):
+    """A copy of the small run (built with the default profile, as the plain command) whose checks and windows are
+    removed: the command reruns a validate and a prepare job per bearing, one job at a time, so that a kill lands
+    between jobs and inside one (validated, one batch's windows being written, the other batch's not begun: some
+    always left)."""
     copy_run(small_run, root)
-    shutil.copytree(repo / "profiles", root / "profiles")
     bearings = sorted(p.name for p in (root / "results" / "windows").iterdir())
     for bearing in bearings:
         shutil.rmtree(root / "results" / "windows" / bearing)
@@ -37,7 +37,7 @@ def _killable(repo, small_run, root):
 
 def test_killed_run_resumes_with_the_same_command(repo, tmp_path, small_run):
     killed = tmp_path / "killed"
-    bearings, command = _killable(repo, small_run, killed)
+    bearings, command = _killable(small_run, killed)
     rig = yaml.safe_load((killed / "config" / "test.yaml").read_text())["rig"]
     n_windows = len(bearings) * len(rig["ric_um"]) * len(rig["speeds_hz"])
     assert len(bearings) == rig["bearings"] >= 2  # a second batch is left when the first writes its windows

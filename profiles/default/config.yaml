@@ -9,3 +9,7 @@
 # keep-going false: the first failing job stops the run (a bad recording is reported before any analysis).
 rerun-incomplete: true
 keep-going: false
+# scheduler greedy: Snakemake's greedy job selector instead of its default ILP one, which starts the CBC solver at
+#   every selection. Same jobs, same outputs; measured on the 2-core reference machine: 20 short jobs in 33.1-33.6 s
+#   against 35.5-40.8 s (~0.2 s a job); the default run's job order was already near the best (README, Two commands)
+scheduler: greedy
