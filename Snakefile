@@ -26,6 +26,7 @@ guard_runs(workflow, logger)
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/kernels.smk"
 include: "workflow/rules/tables.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/rig.smk"

@@ -23,8 +23,9 @@ def config() -> dict:
 
 @pytest.fixture(scope="session")
 def small_run(tmp_path_factory) -> Path:
-    """A checkout in which `snakemake -j2 report --configfile config/test.yaml` ran (55 jobs), built once per test
-    run and shared by the test processes: read it, never change it (change a snakemake_runs.copy_run of it)."""
+    """A checkout (with the default profile) in which `snakemake -j2 report --configfile config/test.yaml` ran (57
+    jobs), built once per test run and shared by the test processes: read it, never change it (change a
+    snakemake_runs.copy_run of it)."""
     return shared_run(tmp_path_factory, "small_run", ["report", "-j2", "--configfile", "config/test.yaml"])
 
 
@@ -38,7 +39,8 @@ def small_run(tmp_path_factory) -> Path:
 # the end.
 SLOW_FIRST = ("test_report.py", "test_invalidation.py", "test_report_kernel.py", "test_formats.py",
               "test_experiment_workflow.py", "test_report_single.py", "test_model.py", "test_pipeline_streaming.py",
-              "test_specification.py", "test_model_family.py", "test_resume.py", "test_concurrent_runs.py")
+              "test_specification.py", "test_model_family.py", "test_resume.py", "test_concurrent_runs.py",
+              "test_compile_kernels.py")
 
 
 def pytest_collection_modifyitems(items):

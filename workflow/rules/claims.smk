@@ -32,6 +32,9 @@ FAMILY_POINT_S = 0.33 * len(FAMILY.ric_um) * len(FAMILY.speeds_hz) * max(1.0, FA
 
 
 rule model_family_part:
+    input:
+        ancient(KERNELS["model"]),
+        ancient(KERNELS["rqa"]),
     output:
         f"{CLAIMS_DIR}/model_family/part{{part}}.nc",
     wildcard_constraints:

@@ -81,6 +81,7 @@ rule prepare_batch:
 rule rqa_batch:
     input:
         WINDOWS_DIR,
+        ancient(KERNELS["rqa"]),
     output:
         directory(RQA_DIR),
     params:

@@ -10,6 +10,8 @@ MODEL_FFT_FIGS = [f"results/figures/fig7_{11 + k:02d}_fft_{r}um" for k, r in enu
 
 
 rule simulate:
+    input:
+        ancient(KERNELS["model"]),
     output:
         "results/model/simulation_{speed}Hz.nc",
     wildcard_constraints:
@@ -60,6 +62,8 @@ rule model_bifurcation:
 
 
 rule model_orbits:
+    input:
+        ancient(KERNELS["model"]),
     output:
         orbit_png=report([f"{f}.png" for f in MODEL_ORBIT_FIGS], caption="../report/fig7_07_14.rst", category="Model",
                          subcategory="Orbits and spectra"),
@@ -120,6 +124,7 @@ rule model_windows:
 rule model_rqa:
     input:
         "results/model/windows_{speed}Hz.nc",
+        ancient(KERNELS["rqa"]),
     output:
         "results/model/rqa_{speed}Hz.nc",
     params:

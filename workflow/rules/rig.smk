@@ -3,6 +3,8 @@
 
 
 rule rig_bearing:
+    input:
+        ancient(KERNELS["model"]),
     output:
         recordings=rig_outputs_of_bearing(),
         truth=f"{RIG_DIR}/truth/{{bearing}}.csv",

@@ -31,6 +31,7 @@ SPEC_FIGURE = "results/figures/robustness_specification_curve"
 rule specification_rqa:
     input:
         lambda w: batch_files(WINDOWS_DIR, [r for b in SPEC_PARTS[int(w.part)] for r in BATCHES[b]]),
+        ancient(KERNELS["rqa"]),
     output:
         f"{SPEC_DIR}/{{rqa_spec}}/part{{part}}.nc",
     wildcard_constraints:

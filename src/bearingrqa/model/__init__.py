@@ -9,6 +9,7 @@ from bearingrqa._faces import lazy_exports
 
 __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
     "params": ("DAMPING_ASSUMPTION", "ModelParams", "damping_coefficient", "eccentricity_m", "ric_values_um",),
-    "solver": ("SimulationResult", "StepPlan", "antialias_fir", "initial_state", "plan_steps", "simulate",),
+    "solver": ("SimulationResult", "StepPlan", "antialias_fir", "compile_kernel", "initial_state", "plan_steps",
+               "simulate",),
     "sweep": ("bifurcation_dataset", "integration_kwargs", "simulate_sweep", "sweep_attrs",),
 })

@@ -19,7 +19,7 @@ __all__, __getattr__, __dir__ = lazy_exports(__name__, globals(), {
     ),
     "names": ("OUTPUTS", "QUANTIFIERS"),
     "quantifiers": (
-        "EPSILON_SCALES", "RQASettings", "THRESHOLDS", "rqa_from_matrix", "rqa_window",
+        "EPSILON_SCALES", "RQASettings", "THRESHOLDS", "compile_kernels", "rqa_from_matrix", "rqa_window",
         "rqa_windows", "settings_attrs",
     ),
 })

@@ -199,3 +199,17 @@ def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
         with ThreadPoolExecutor(threads) as pool:
             out = np.stack(list(pool.map(lambda w: window_values(w, args, 1), win)))
     return {name: out[:, i].copy() for i, name in enumerate(OUTPUTS)}
+
+
+def compile_kernels(settings: RQASettings) -> float:
+    """Compile (or load from numba's cache) the RQA kernels ``settings`` uses, on one window of a seeded noisy sine
+    (2000 samples, τ = 5, m = 3); returns the seconds it took. The workflow runs it once before the jobs that
+    quantify windows, so that concurrent jobs load one compiled set instead of each compiling it (~6 s on the
+    reference machine)."""
+    import time
+
+    t0 = time.perf_counter()
+    t = np.arange(2000)
+    series = np.sin(2 * np.pi * t / 37.0) + 0.1 * np.random.default_rng(0).normal(size=t.size)
+    rqa_window(series, settings, 5, 3)
+    return time.perf_counter() - t0
