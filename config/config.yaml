@@ -126,7 +126,9 @@ embedding:
   fnn_fraction: 0.01                 # m = smallest dimension with FNN fraction below this
   max_dim: 10
   fnn_curve: to_m                    # FNN fractions up to m (NaN above; ~45 % faster) or full: every d <= max_dim
-  estimate_max_samples: 12000       # auto mode: τ and m from the first samples of the filtered recording
+  estimate_max_samples: 12000       # auto mode: τ and m from the first samples of the filtered recording; 3000
+                                     # (one window, as the study did for the model) takes 1/3 of prepare_batch's
+                                     # time but moves τ, m and one verdict (S8): docs/experiment.md
 
 # §8 Recurrence plot
 recurrence:
