@@ -19,7 +19,8 @@ from snakemake_runs import checkout, snakemake
 
 from bearingrqa import runlock
 
-TARGET = "results/rqa/model.nc"  # four jobs of config/test.yaml: simulate, model_windows, model_rqa, model_cube
+TARGET = "results/rqa/model.nc"  # six jobs of config/test.yaml: the model and RQA compile_kernels, simulate,
+# model_windows, model_rqa, model_cube
 
 
 def _checkout(repo, root):
@@ -62,7 +63,7 @@ def test_two_runs_at_once_run_each_job_once(repo, tmp_path, small_run):
     assert refusal[0].endswith(f" on host {socket.gethostname()}): wait for it to finish, or stop it")
     assert ended[loser] < ended[winner], "the second run must stop at once, not wait for the first"
     assert "Building DAG" not in logs[loser] and "Finished jobid" not in logs[loser]  # it ran no job
-    assert logs[winner].count("Finished jobid") == alone_jobs == 4
+    assert logs[winner].count("Finished jobid") == alone_jobs == 6
     assert "4 of 4 steps (100%) done" in logs[winner]
     assert not (shared / runlock.OWNER_FILE).exists() and not (shared / runlock.SNAKEMAKE_LOCKS).exists()
     assert alone_files and alone_files == sorted(p.relative_to(shared) for p in (shared / "results").rglob("*.nc"))
