@@ -64,7 +64,7 @@ def test_two_runs_at_once_run_each_job_once(repo, tmp_path, small_run):
     assert ended[loser] < ended[winner], "the second run must stop at once, not wait for the first"
     assert "Building DAG" not in logs[loser] and "Finished jobid" not in logs[loser]  # it ran no job
     assert logs[winner].count("Finished jobid") == alone_jobs == 6
-    assert "4 of 4 steps (100%) done" in logs[winner]
+    assert "6 of 6 steps (100%) done" in logs[winner]
     assert not (shared / runlock.OWNER_FILE).exists() and not (shared / runlock.SNAKEMAKE_LOCKS).exists()
     assert alone_files and alone_files == sorted(p.relative_to(shared) for p in (shared / "results").rglob("*.nc"))
     for name in alone_files:
