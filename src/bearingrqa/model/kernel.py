@@ -14,11 +14,13 @@ constants by angle addition too. No transcendental function is evaluated per ste
 are recomputed exactly from ``t = i h`` every ``resync_every`` steps (once per shaft revolution)
 so round-off cannot drift.
 
-RK4's four stages form one chain of dependent operations, so the step's time is the chain's latency: the contact
+RK4's four stages form one chain of dependent operations, and the work beside that chain is kept small: the contact
 test over every ball runs only when the balls near contact may have changed (:func:`_near_balls`), the balls'
-terms are computed for the balls a stage visits (:func:`_ball`), the
-recordings count steps instead of dividing, and the anti-aliasing filter sums its channels in one pass. Each of
-these computes the same floating-point operations in the same order as the plain loop: the same bits.
+terms are computed for the balls a stage visits (:func:`_ball`), the recordings count steps instead of dividing,
+and the anti-aliasing filter sums its channels in one pass. Each of these computes the same floating-point
+operations in the same order as the plain loop: the same bits. (Two integrations interleaved stage by stage in one
+loop, to overlap their chains, ran only 1.1× faster per step than one after the other: the step is not bound by the
+chain's latency alone, so the kernel integrates one point at a time.)
 """
 
 from __future__ import annotations
