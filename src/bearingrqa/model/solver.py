@@ -182,16 +182,12 @@ def simulate(params: ModelParams, *, transient_s: float = 1.0, revolutions: int 
     )
 
 
-def compile_kernel(model_cfg: dict, bearing_cfg: dict) -> float:
+def compile_kernel(model_cfg: dict, bearing_cfg: dict) -> None:
     """Compile (or load from numba's cache) the RK4 kernel with the types of every ``simulate`` call, on a
-    two-revolution case of the configured model (20 µm, 50 Hz); returns the seconds it took. The workflow runs it
-    once before the jobs that integrate, so that concurrent jobs load one compiled kernel instead of each compiling
-    it (~8 s on the reference machine)."""
-    import time
-
+    two-revolution case of the configured model (20 µm, 50 Hz). The workflow runs it once before the jobs that
+    integrate, so that concurrent jobs load one compiled kernel instead of each compiling it (~8 s on the reference
+    machine)."""
     from bearingrqa.model.params import ModelParams
 
-    t0 = time.perf_counter()
     simulate(ModelParams.from_config(model_cfg, bearing_cfg, 20.0, 50.0), transient_s=0.02, revolutions=2,
              displacement=True)
-    return time.perf_counter() - t0

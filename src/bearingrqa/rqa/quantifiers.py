@@ -201,15 +201,10 @@ def rqa_windows(windows_2d: np.ndarray, settings: RQASettings, tau: int, m: int,
     return {name: out[:, i].copy() for i, name in enumerate(OUTPUTS)}
 
 
-def compile_kernels(settings: RQASettings) -> float:
+def compile_kernels(settings: RQASettings) -> None:
     """Compile (or load from numba's cache) the RQA kernels ``settings`` uses, on one window of a seeded noisy sine
-    (2000 samples, τ = 5, m = 3); returns the seconds it took. The workflow runs it once before the jobs that
-    quantify windows, so that concurrent jobs load one compiled set instead of each compiling it (~6 s on the
-    reference machine)."""
-    import time
-
-    t0 = time.perf_counter()
+    (2000 samples, τ = 5, m = 3). The workflow runs it once before the jobs that quantify windows, so that
+    concurrent jobs load one compiled set instead of each compiling it (~6 s on the reference machine)."""
     t = np.arange(2000)
     series = np.sin(2 * np.pi * t / 37.0) + 0.1 * np.random.default_rng(0).normal(size=t.size)
     rqa_window(series, settings, 5, 3)
-    return time.perf_counter() - t0
