@@ -40,10 +40,17 @@ WORKFLOW = ("Snakefile", "workflow", "config", "notebooks", "profiles")
 def _preload() -> None:
     """Snakemake, and the modules the Snakefile and the rule files import at parse time (read from their
     `from bearingrqa... import ...` lines, as tests/test_layout.py does)."""
+    # with what a dry run imports on top of them (~0.08 s of its ~0.6 s: fastjsonschema, nbformat for the notebook
+    # rules, requests, smart_open, snakemake.storage)
+    import fastjsonschema  # noqa: F401
+    import nbformat  # noqa: F401
+    import requests  # noqa: F401
+    import smart_open  # noqa: F401
     import snakemake.api  # noqa: F401
     import snakemake.cli  # noqa: F401
     import snakemake.profiles  # noqa: F401
     import snakemake.report.html_reporter  # noqa: F401
+    import snakemake.storage  # noqa: F401
 
     for smk in [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]:
         for module, names in re.findall(r"^from (bearingrqa[\w.]*) import ([^(\n]+)$", smk.read_text(), re.M):

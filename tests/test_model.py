@@ -34,10 +34,34 @@ def params(ric_um: float, speed_hz: float = 30.0) -> ModelParams:
     return ModelParams.from_config(MODEL, BEARING, ric_um, speed_hz)
 
 
+def _spec_rhs(t, s, psi0, c_row, p, printed):
+    """SPEC §2's right-hand side at time t (s) and state s = (x, y, vx, vy) (m, m/s); ``psi0``, ``c_row`` (each
+    ball's) and ``p`` (the scalars, SI units) are the constants of one (RIC, speed) case, from
+    :func:`spec_rhs_factory`."""
+    cos_alpha, u_i, n_i, ph_i, u_o, n_o, ph_o, K, gam, m, e, c, fx, fy, w_s, w_c = p
+    x, y, vx, vy = s
+    psi = psi0 + w_c * t
+    if printed:
+        w_out = u_o * np.sin(n_o * psi0 + ph_o)
+        w_in = u_i * np.sin(n_i * psi0 + ph_i)
+    else:
+        w_out = u_o * np.sin(n_o * psi + ph_o)
+        w_in = u_i * np.sin(n_i * (psi - w_s * t) + ph_i)
+    delta = x * np.sin(psi) + y * np.cos(psi) - c_row * cos_alpha - w_in - w_out
+    q = np.where(delta > 0, K * np.maximum(delta, 0.0) ** gam, 0.0)
+    ax = (fx + m * e * w_s**2 * np.cos(w_s * t) - c * vx - np.sum(q * np.sin(psi))) / m
+    ay = (fy + m * e * w_s**2 * np.sin(w_s * t) - c * vy - np.sum(q * np.cos(psi))) / m
+    return np.array([vx, vy, ax, ay])
+
+
+_spec_rhs_jit = numba.njit(_spec_rhs)  # compiled at its first call, once for every case (its constants are arguments)
+
+
 def spec_rhs_factory(ric_um: float, speed_hz: float, jit: bool = False, waviness: str = "contact"):
-    """SPEC §2 written out directly from the config (numpy, sin/cos evaluated every call); ``jit`` compiles
-    the same function with numba (the DOP853 references: 5x faster runs, same right-hand side). ``waviness``
-    "printed": Eqs 5.7–5.8 as printed, at each ball's fixed angle ψ₀ = 2πj/n of Eq 5.2."""
+    """SPEC §2 written out directly from the config (numpy, sin/cos evaluated every call): ``rhs(t, s)`` and the
+    initial state; ``jit`` runs the same function compiled with numba (the DOP853 references: 5x faster runs, same
+    right-hand side). ``waviness`` "printed": Eqs 5.7–5.8 as printed, at each ball's fixed angle ψ₀ = 2πj/n of
+    Eq 5.2."""
     um, mm = 1e-6, 1e-3
     n = 2 * BEARING["balls_per_row"]
     alpha = math.radians(BEARING["contact_angle_deg"])
@@ -55,26 +79,15 @@ def spec_rhs_factory(ric_um: float, speed_hz: float, jit: bool = False, waviness
     c = (d["c0_Ns_per_m"] * (1 - d["k_ric"] * ric_um / d["ric_ref_um"])
          * (1 + d["k_f"] * (speed_hz - d["speed_ref_hz"]) / d["speed_span_hz"]))
     fx, fy = MODEL["force_x_N"], MODEL["force_y_N"]
-    psi0 = 2 * np.pi * j / n
-    printed = waviness == "printed"
+    scalars = np.array([math.cos(alpha), u_i, n_i, ph_i, u_o, n_o, ph_o, K, gam, m, e, c, fx, fy, w_s, w_c], float)
+    constants = (2 * np.pi * j / n, c_row, scalars, waviness == "printed")
+    f = _spec_rhs_jit if jit else _spec_rhs
 
     def rhs(t, s):
-        x, y, vx, vy = s
-        psi = psi0 + w_c * t
-        if printed:
-            w_out = u_o * np.sin(n_o * psi0 + ph_o)
-            w_in = u_i * np.sin(n_i * psi0 + ph_i)
-        else:
-            w_out = u_o * np.sin(n_o * psi + ph_o)
-            w_in = u_i * np.sin(n_i * (psi - w_s * t) + ph_i)
-        delta = x * np.sin(psi) + y * np.cos(psi) - c_row * np.cos(alpha) - w_in - w_out
-        q = np.where(delta > 0, K * np.maximum(delta, 0.0) ** gam, 0.0)
-        ax = (fx + m * e * w_s**2 * np.cos(w_s * t) - c * vx - np.sum(q * np.sin(psi))) / m
-        ay = (fy + m * e * w_s**2 * np.sin(w_s * t) - c * vy - np.sum(q * np.cos(psi))) / m
-        return np.array([vx, vy, ax, ay])
+        return f(t, s, *constants)
 
     y0 = [0.0, ric_um * um * math.cos(alpha), 0.0, 0.0]
-    return (numba.njit(rhs) if jit else rhs), y0
+    return rhs, y0
 
 
 # ---------------------------------------------------------------- parameters and step plan

@@ -77,6 +77,20 @@ def test_model_quantifier_figure_one_line_per_speed(tmp_path):
     assert all(p.stat().st_size > 1000 for p in written)
 
 
+def test_a_figure_saved_in_two_formats_is_laid_out_once(tmp_path, monkeypatch):
+    """The PDF keeps the positions the PNG's save laid out (one constrained layout per figure, not one per file),
+    and the PNG is the one a PNG-only save writes."""
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    layouts = []
+    execute = ConstrainedLayoutEngine.execute
+    monkeypatch.setattr(ConstrainedLayoutEngine, "execute", lambda self, fig: layouts.append(fig) or execute(self, fig))
+    save_figure(model_quantifier_figure(_model_cube(), "DET"), [tmp_path / "f.png", tmp_path / "f.pdf"])
+    assert len(layouts) == 1 and (tmp_path / "f.pdf").stat().st_size > 1000
+    save_figure(model_quantifier_figure(_model_cube(), "DET"), [tmp_path / "alone.png"])
+    assert (tmp_path / "f.png").read_bytes() == (tmp_path / "alone.png").read_bytes()
+
+
 def test_recurrence_of_window_matches_the_rqa():
     rng = np.random.default_rng(1)
     t = np.arange(400)

@@ -69,6 +69,8 @@ def execute_notebook(notebook: str | os.PathLike, output: str | os.PathLike, par
                 pm.execute_notebook(
                     str(notebook), str(output), parameters=parameters, kernel_name=kernel_name,
                     cwd=str(cwd or os.getcwd()), progress_bar=False, log_output=True,
+                    request_save_on_cell_execute=False,  # written at the end (or at a failing cell), not after
+                    # every cell: papermill rewrote the growing notebook ~40 times (~0.5 s); the log shows progress
                     execution_timeout=int(cell_timeout_s), start_timeout=int(start_timeout_s),
                     kernel_manager_class=_kernel_manager_class(kernel_stderr),
                 )
