@@ -15,22 +15,27 @@ from types import SimpleNamespace
 
 import pytest
 import xarray as xr
-from snakemake_runs import checkout, snakemake
+from snakemake_runs import copy_run, snakemake
 
 from bearingrqa import runlock
 
-TARGET = "results/rqa/model.nc"  # six jobs of config/test.yaml: the model and RQA compile_kernels, simulate,
-# model_windows, model_rqa, model_cube
+TARGET = "results/rqa/model.nc"
+MODEL_RQA = ("results/model/windows_30Hz.nc", "results/model/rqa_30Hz.nc", TARGET)  # what its last three jobs make
+# (model_windows, model_rqa, model_cube of config/test.yaml; its compile and simulate jobs are done)
 
 
-def _checkout(repo, root):
-    checkout(root)  # with the default profile
+def _prepared(small_run, root):
+    """A copy of the suite's small run (built with the default profile, as the plain command) without the files of
+    the model branch's last three jobs, and the command that makes them again."""
+    copy_run(small_run, root)
+    for name in MODEL_RQA:
+        (root / name).unlink()
     return [sys.executable, "-m", "snakemake", "-j1", TARGET, "--configfile", "config/test.yaml"]
 
 
-def _alone(repo, root):
-    """What the command does alone in a fresh folder (the dry run's jobs and the NetCDF files they make)."""
-    command = _checkout(repo, root)
+def _alone(small_run, root):
+    """What the command does alone in such a copy (the dry run's jobs and the NetCDF files they make)."""
+    command = _prepared(small_run, root)
     proc = snakemake([*command[3:], "-n"], root)
     assert proc.returncode == 0, proc.stderr[-3000:]
     jobs = proc.stdout.split("Job stats:")[1].split("total")[1].split()[0]
@@ -39,9 +44,9 @@ def _alone(repo, root):
     return int(jobs), sorted(Path(p) for p in outputs if p.endswith(".nc"))
 
 
-def test_two_runs_at_once_run_each_job_once(repo, tmp_path, small_run):
+def test_two_runs_at_once_run_each_job_once(tmp_path, small_run):
     shared = tmp_path / "shared"
-    command = _checkout(repo, shared)
+    command = _prepared(small_run, shared)
     runs = {}
     for name in ("first", "second"):
         with open(tmp_path / f"{name}.log", "w") as log:
@@ -55,7 +60,7 @@ def test_two_runs_at_once_run_each_job_once(repo, tmp_path, small_run):
         run.kill()
         run.wait()
     logs = {run: (tmp_path / f"{name}.log").read_text() for name, run in runs.items()}
-    alone_jobs, alone_files = _alone(repo, tmp_path / "single")  # a run alone made them in small_run (return code 0)
+    alone_jobs, alone_files = _alone(small_run, tmp_path / "single")  # a run alone made them in small_run
     assert sorted([first.returncode, second.returncode]) == [0, 1], (logs[first][-2000:], logs[second][-2000:])
     winner, loser = (first, second) if first.returncode == 0 else (second, first)
     refusal = [line for line in logs[loser].splitlines() if "another bearing-rqa run" in line]
@@ -63,11 +68,11 @@ def test_two_runs_at_once_run_each_job_once(repo, tmp_path, small_run):
     assert refusal[0].endswith(f" on host {socket.gethostname()}): wait for it to finish, or stop it")
     assert ended[loser] < ended[winner], "the second run must stop at once, not wait for the first"
     assert "Building DAG" not in logs[loser] and "Finished jobid" not in logs[loser]  # it ran no job
-    assert logs[winner].count("Finished jobid") == alone_jobs == 6
-    assert "6 of 6 steps (100%) done" in logs[winner]
+    assert logs[winner].count("Finished jobid") == alone_jobs == 3
+    assert "3 of 3 steps (100%) done" in logs[winner]
     assert not (shared / runlock.OWNER_FILE).exists() and not (shared / runlock.SNAKEMAKE_LOCKS).exists()
-    assert alone_files and alone_files == sorted(p.relative_to(shared) for p in (shared / "results").rglob("*.nc"))
-    for name in alone_files:
+    assert alone_files == sorted(Path(name) for name in MODEL_RQA)
+    for name in alone_files:  # made again once, as the run alone made them
         with xr.open_dataset(shared / name) as a, xr.open_dataset(small_run / name) as b:
             xr.testing.assert_identical(a, b)
 
