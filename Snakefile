@@ -14,6 +14,11 @@ configfile: "config/config.yaml"
 
 report: "workflow/report/workflow.rst"
 
+# On a cluster these run on the submitting host, not as SLURM jobs: the rig's manifest and the two cubes only
+# gather small per-bearing or per-speed files (seconds, <0.3 GB), and each SLURM job costs a queue wait and status
+# checks (docs/cluster.md). Without an executor every job runs locally anyway.
+localrules: rig, experiment_cube, model_cube
+
 
 try:
     validate_config(config, Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.json")
