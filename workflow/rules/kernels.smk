@@ -6,14 +6,15 @@
 # take the marker as ancient() input: only its existence orders them, and a marker written again reruns nothing
 # downstream. Needs: ENV (common.smk). Include before the rules that use KERNELS.
 
-KERNELS = {stage: f"results/kernels/{stage}.txt" for stage in ("model", "rqa")}
+KERNEL_MARKER = "results/kernels/{stage}.txt"
+KERNELS = {stage: KERNEL_MARKER.format(stage=stage) for stage in ("model", "rqa")}
 
 
 rule compile_kernels:
     output:
-        "results/kernels/{stage}.txt",
+        KERNEL_MARKER,
     wildcard_constraints:
-        stage="model|rqa",
+        stage="|".join(KERNELS),
     threads: 1
     resources:
         mem_mb=600,
