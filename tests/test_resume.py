@@ -35,7 +35,7 @@ def _killable(small_run, root):
     return bearings, [sys.executable, "-m", "snakemake", *targets, "-j1", "--configfile", "config/test.yaml"]
 
 
-def test_killed_run_resumes_with_the_same_command(repo, tmp_path, small_run):
+def test_killed_run_resumes_with_the_same_command(tmp_path, small_run):
     killed = tmp_path / "killed"
     bearings, command = _killable(small_run, killed)
     rig = yaml.safe_load((killed / "config" / "test.yaml").read_text())["rig"]
