@@ -52,6 +52,18 @@ def _preload() -> None:
     import snakemake.report.html_reporter  # noqa: F401
     import snakemake.storage  # noqa: F401
 
+    # Snakemake's plugin registries are singletons that scan every folder of sys.path for plugin packages when first
+    # made (~0.1 s of a dry run's ~0.55 s once forked): made here, each call finds them filled
+    from snakemake_interface_executor_plugins.registry import ExecutorPluginRegistry
+    from snakemake_interface_logger_plugins.registry import LoggerPluginRegistry
+    from snakemake_interface_report_plugins.registry import ReportPluginRegistry
+    from snakemake_interface_scheduler_plugins.registry import SchedulerPluginRegistry
+    from snakemake_interface_storage_plugins.registry import StoragePluginRegistry
+
+    for registry in (ExecutorPluginRegistry, LoggerPluginRegistry, ReportPluginRegistry, SchedulerPluginRegistry,
+                     StoragePluginRegistry):
+        registry()
+
     for smk in [REPO / "Snakefile", *sorted((REPO / "workflow" / "rules").glob("*.smk"))]:
         for module, names in re.findall(r"^from (bearingrqa[\w.]*) import ([^(\n]+)$", smk.read_text(), re.M):
             face = importlib.import_module(module)
