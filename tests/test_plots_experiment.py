@@ -91,6 +91,65 @@ def test_a_figure_saved_in_two_formats_is_laid_out_once(tmp_path, monkeypatch):
     assert (tmp_path / "f.png").read_bytes() == (tmp_path / "alone.png").read_bytes()
 
 
+def _pdf_streams(path):
+    """The decompressed streams of a PDF Matplotlib wrote, in file order."""
+    import re
+    import zlib
+
+    found = re.finditer(rb"stream\r?\n(.*?)\r?\nendstream", path.read_bytes(), re.S)
+    return [zlib.decompress(m.group(1)) for m in found]
+
+
+GLYPH_TABLES = {"glyf", "loca", "hmtx", "hhea", "maxp", "post", "cmap"}  # the tables that list or count glyphs
+
+
+def _assert_same_font_but_layout(program: bytes, reference: bytes) -> None:
+    """``program`` is the font subset ``reference`` less its GSUB, GPOS and GDEF tables: the same glyphs in the same
+    order (``reference`` may add, after them, glyphs only its substitution table reaches, such as ligatures), with the
+    same outlines, widths and code points, and every other table the same but for head's checksum adjustment (a
+    sum over the whole file)."""
+    import io
+
+    from fontTools.ttLib import TTFont
+
+    lean, full = TTFont(io.BytesIO(program)), TTFont(io.BytesIO(reference))
+    assert set(full.keys()) - set(lean.keys()) == {"GSUB", "GPOS", "GDEF"}
+    assert set(lean.keys()) <= set(full.keys())
+    order = lean.getGlyphOrder()
+    assert full.getGlyphOrder()[: len(order)] == order
+    for name in order:
+        assert lean["glyf"][name].compile(lean["glyf"]) == full["glyf"][name].compile(full["glyf"]), name
+        assert lean["hmtx"][name] == full["hmtx"][name], name
+    assert lean["cmap"].getBestCmap().items() <= full["cmap"].getBestCmap().items()
+    for tag in set(lean.reader.keys()) - GLYPH_TABLES:
+        a, b = lean.reader[tag], full.reader[tag]
+        if tag == "head":
+            a, b = a[:8] + a[12:], b[:8] + b[12:]
+        assert a == b, tag
+
+
+def test_pdf_fonts_lack_only_the_layout_tables(tmp_path):
+    """save_figure's PDF is Matplotlib's own PDF of the figure but for the embedded fonts' GSUB, GPOS and GDEF
+    tables (and the glyphs only they reach): every other stream byte for byte, so the same glyph numbers at the
+    same places, and the fonts' glyphs the same."""
+    def figure():
+        fig = model_quantifier_figure(_model_cube(), "DET")
+        fig.axes[0].set_xlabel("radial clearance RIC (µm), office ffi ε τ Ψ $\\epsilon^2$")
+        return fig
+
+    save_figure(figure(), [tmp_path / "ours.pdf"])
+    figure().savefig(tmp_path / "matplotlib.pdf", dpi=150)
+    ours, theirs = _pdf_streams(tmp_path / "ours.pdf"), _pdf_streams(tmp_path / "matplotlib.pdf")
+    assert len(ours) == len(theirs) > 3
+    truetype = [b[:4] == b"\0\1\0\0" for b in theirs]  # the embedded font programs
+    assert sum(truetype) >= 2  # the text font and the math font
+    for a, b, font in zip(ours, theirs, truetype, strict=True):
+        if font:
+            _assert_same_font_but_layout(a, b)
+        else:
+            assert a == b
+
+
 def test_recurrence_of_window_matches_the_rqa():
     rng = np.random.default_rng(1)
     t = np.arange(400)

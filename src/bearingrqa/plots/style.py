@@ -14,6 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from bearingrqa.plots.pdf_fonts import fonts_without_layout_tables  # noqa: E402
+
 DPI = 150
 RC = {
     "figure.dpi": 100,
@@ -86,14 +88,16 @@ def figure_title(fig, text: str, figure_number: str | None = None) -> None:
 def save_figure(fig, paths: Sequence[str | os.PathLike]) -> list[Path]:
     """Save one figure to every path (PNG, PDF), creating folders, then close it; returns the paths. The first save
     lays the figure out (constrained layout) and the others keep its positions: ~8 % less time for the workflow's
-    PNG + PDF figures, the PNG unchanged, the PDF's positions within ~1 pt of a layout of its own."""
+    PNG + PDF figures, the PNG unchanged, the PDF's positions within ~1 pt of a layout of its own. PDFs embed their
+    fonts without the layout tables no PDF reader uses (:mod:`bearingrqa.plots.pdf_fonts`)."""
     written = []
-    for p in paths:
-        p = Path(p)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(p, dpi=DPI)
-        fig.set_layout_engine("none")  # laid out by the first save: the next formats keep its positions
-        written.append(p)
+    with fonts_without_layout_tables():  # PDFs: the same file but for the fonts' unused layout tables, ~0.3 s less
+        for p in paths:
+            p = Path(p)
+            p.parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(p, dpi=DPI)
+            fig.set_layout_engine("none")  # laid out by the first save: the next formats keep its positions
+            written.append(p)
     plt.close(fig)
     return written
 
