@@ -25,6 +25,7 @@ from bearingrqa.model import (
     ric_values_um,
     simulate,
 )
+from bearingrqa.model.solver import ANTIALIAS_CUTOFF, ANTIALIAS_KAISER_BETA, ANTIALIAS_TAPS_PER_PHASE
 
 CONFIG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "config.yaml").read_text())
 MODEL, BEARING = CONFIG["model"], CONFIG["bearing"]
@@ -274,6 +275,18 @@ def test_sensor_output_equals_resample_poly_of_dense_series():
     for name, series in (("y", both.disp_vertical), ("x", both.disp_horizontal)):
         ref = signal.resample_poly(res.dense_var(name), 1, M, window=res.fir_taps)
         np.testing.assert_allclose(series[edge:-edge], ref[edge:-edge], rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("beta", [ANTIALIAS_KAISER_BETA, 5.0])
+def test_antialias_taps_are_scipys_firwin_bit_for_bit(beta):
+    """The taps are scipy.signal.firwin's with the same Kaiser window, to the bit, at every decimation from 2 to 400
+    (the sweep's 10–50 Hz at the configured step use 30–60), at the configured cutoff and another."""
+    for cutoff in (ANTIALIAS_CUTOFF, 0.5):
+        for m in range(2, 401):
+            ours = antialias_fir(m, cutoff=cutoff, beta=beta)
+            ref = signal.firwin(ANTIALIAS_TAPS_PER_PHASE * m + 1, cutoff / m, window=("kaiser", beta))
+            assert np.array_equal(ours, ref), (m, cutoff)
+    assert np.array_equal(antialias_fir(1), [1.0])
 
 
 def test_antialias_filter_suppresses_tones_above_nyquist():

@@ -55,12 +55,17 @@ def plan_steps(speed_hz: float, max_step_s: float, sensor_rate_hz: float, search
 
 def antialias_fir(decimation: int, taps_per_phase: int = ANTIALIAS_TAPS_PER_PHASE,
                   cutoff: float = ANTIALIAS_CUTOFF, beta: float = ANTIALIAS_KAISER_BETA) -> np.ndarray:
-    """Linear-phase low-pass FIR for decimation by ``decimation`` (unit DC gain, odd length)."""
+    """Linear-phase low-pass FIR for decimation by ``decimation`` (unit DC gain, odd length): the window method of
+    ``scipy.signal.firwin(n, cutoff / decimation, window=("kaiser", beta))`` (cutoff relative to the Nyquist
+    rate), written with numpy's sinc and Kaiser window, whose taps are scipy's bit for bit (tests/test_model.py
+    compares them). Importing scipy.signal costs ~1 s in every job that integrates, which need nothing else of it."""
     if decimation == 1:
         return np.ones(1)
-    from scipy import signal  # here, not at import: ~1 s that the jobs which only read model results never need
-
-    return signal.firwin(taps_per_phase * decimation + 1, cutoff / decimation, window=("kaiser", beta))
+    n = taps_per_phase * decimation + 1
+    f = cutoff / decimation
+    taps = f * np.sinc(f * (np.arange(n) - 0.5 * (n - 1)))  # the ideal low-pass, centred
+    taps *= np.kaiser(n, beta)
+    return taps / np.sum(taps)  # unit gain at DC
 
 
 @dataclass
