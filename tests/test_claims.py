@@ -80,6 +80,25 @@ def test_trend_planted_and_reversed():
     assert K.trend(RIC, up, -1, 0.5, 199, rng, ALPHA).verdict == K.NOT_REPRODUCED
 
 
+def test_spearman_is_scipys_with_ties_and_gaps():
+    """The rank correlation of each row against the levels is scipy.stats.spearmanr's on the row's finite points,
+    with tied values and NaN gaps; NaN below 3 finite points."""
+    from scipy import stats
+
+    rng = np.random.default_rng(11)
+    y = np.round(rng.standard_normal((3, 40, RIC.size)), 1)  # rounded: many ties
+    y[rng.random(y.shape) < 0.15] = np.nan
+    y[0, 0, 2:] = np.nan  # two points left
+    rho = K.spearman(RIC, y)
+    for idx in np.ndindex(y.shape[:-1]):
+        ok = np.isfinite(y[idx])
+        if ok.sum() < 3:
+            assert np.isnan(rho[idx])
+        elif np.ptp(y[idx][ok]) > 0:
+            assert rho[idx] == pytest.approx(stats.spearmanr(RIC[ok], y[idx][ok]).statistic, abs=1e-12), idx
+    assert np.isnan(rho[0, 0])
+
+
 def test_trend_on_noise_at_the_nominal_rate():
     rng = np.random.default_rng(4)
     verdicts = [K.trend(RIC, rng.standard_normal((2, RIC.size)), +1, 0.3, 199, rng, ALPHA).verdict

@@ -32,6 +32,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
+import pandas as pd
 
 from bearingrqa.robustness import (  # noqa: F401 (the verdict vocabulary and nanmean: the chapters read them as K.*)
     CHANCE,
@@ -204,10 +205,11 @@ def permuted(values: np.ndarray, n_perm: int, rng: np.random.Generator, axis: in
 
 
 def _ranks(a: np.ndarray) -> np.ndarray:
-    """Average ranks along the last axis (ties share their mean rank), NaN kept NaN."""
-    from scipy.stats import rankdata
-
-    return rankdata(a, axis=-1, nan_policy="omit") if np.isnan(a).any() else rankdata(a, axis=-1)
+    """Average ranks along the last axis (ties share their mean rank), NaN kept NaN: scipy.stats.rankdata's, from
+    pandas (which every job has imported; scipy.stats costs the jobs that rank ~1 s to import)."""
+    a = np.asarray(a, dtype=float)
+    rows = pd.DataFrame(a.reshape(-1, a.shape[-1]) if a.size else np.empty((0, a.shape[-1])))
+    return rows.rank(axis=1, method="average", na_option="keep").to_numpy(dtype=float).reshape(a.shape)
 
 
 def spearman(x: np.ndarray, y: np.ndarray) -> np.ndarray:
