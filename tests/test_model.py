@@ -279,10 +279,11 @@ def test_sensor_output_equals_resample_poly_of_dense_series():
 
 @pytest.mark.parametrize("beta", [ANTIALIAS_KAISER_BETA, 5.0])
 def test_antialias_taps_are_scipys_firwin_bit_for_bit(beta):
-    """The taps are scipy.signal.firwin's with the same Kaiser window, to the bit, at every decimation from 2 to 400
-    (the sweep's 10–50 Hz at the configured step use 30–60), at the configured cutoff and another."""
+    """The taps are scipy.signal.firwin's with the same Kaiser window, to the bit, at every decimation from 2 to 128
+    and at every 61st up to 2000 (the 10 µs step gives 32–64 at 10–50 Hz; a 1 µs step up to ~640), at the
+    configured cutoff and another."""
     for cutoff in (ANTIALIAS_CUTOFF, 0.5):
-        for m in range(2, 401):
+        for m in [*range(2, 129), *range(131, 2001, 61)]:
             ours = antialias_fir(m, cutoff=cutoff, beta=beta)
             ref = signal.firwin(ANTIALIAS_TAPS_PER_PHASE * m + 1, cutoff / m, window=("kaiser", beta))
             assert np.array_equal(ours, ref), (m, cutoff)
