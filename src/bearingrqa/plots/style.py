@@ -91,7 +91,7 @@ def save_figure(fig, paths: Sequence[str | os.PathLike]) -> list[Path]:
     PNG + PDF figures, the PNG unchanged, the PDF's positions within ~1 pt of a layout of its own. PDFs embed their
     fonts without the layout tables no PDF reader uses (:mod:`bearingrqa.plots.pdf_fonts`)."""
     written = []
-    with fonts_without_layout_tables():  # PDFs: the same file but for the fonts' unused layout tables, ~0.3 s less
+    with fonts_without_layout_tables():  # PDFs: the same but for the fonts' unused layout tables, 0.1-0.3 s less
         for p in paths:
             p = Path(p)
             p.parent.mkdir(parents=True, exist_ok=True)
