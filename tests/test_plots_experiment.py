@@ -21,6 +21,7 @@ from bearingrqa.plots import (
     speed_colours,
     temperature_figure,
 )
+from bearingrqa.plots.style import DPI
 from bearingrqa.rqa import (
     QUANTIFIERS,
     RQASettings,
@@ -138,7 +139,7 @@ def test_pdf_fonts_lack_only_the_layout_tables(tmp_path):
         return fig
 
     save_figure(figure(), [tmp_path / "ours.pdf"])
-    figure().savefig(tmp_path / "matplotlib.pdf", dpi=150)
+    figure().savefig(tmp_path / "matplotlib.pdf", dpi=DPI)  # as save_figure saves
     ours, theirs = _pdf_streams(tmp_path / "ours.pdf"), _pdf_streams(tmp_path / "matplotlib.pdf")
     assert len(ours) == len(theirs) > 3
     truetype = [b[:4] == b"\0\1\0\0" for b in theirs]  # the embedded font programs

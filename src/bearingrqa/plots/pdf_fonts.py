@@ -39,7 +39,7 @@ def fonts_without_layout_tables():
     from matplotlib.backends import _backend_pdf_ps as pdf_ps
 
     original = getattr(pdf_ps, "subset", None)
-    if original is None or not hasattr(original, "Options"):
+    if not hasattr(original, "Options"):
         yield
         return
     pdf_ps.subset = _lean_subset_module()
