@@ -4,9 +4,11 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 from snakemake.logging import logger
+from snakemake.script import PythonScript
 
 from bearingrqa.config import ConfigError, validate_config
 from bearingrqa.runlock import guard_runs
+from bearingrqa.warmjobs import install as install_warm_jobs
 
 
 configfile: "config/config.yaml"
@@ -28,6 +30,9 @@ except ConfigError as err:
 # One real run at a time in this folder; a run killed with kill -9 is resumed by the plain command (its stale lock
 # is cleared): src/bearingrqa/runlock.py. Dry runs, --lint, --list and job invocations are not guarded.
 guard_runs(workflow, logger)
+# Rule scripts start warm: forked from one interpreter that has imported numpy ... matplotlib and the library once,
+# not each job anew (~1-3 s of CPU a job; src/bearingrqa/warmjobs). BEARINGRQA_WARM_JOBS=0 starts each cold.
+install_warm_jobs(PythonScript, logger)
 
 
 include: "workflow/rules/common.smk"

@@ -40,7 +40,7 @@ def small_run(tmp_path_factory) -> Path:
 SLOW_FIRST = ("test_report.py", "test_invalidation.py", "test_report_kernel.py", "test_formats.py",
               "test_experiment_workflow.py", "test_report_single.py", "test_model.py", "test_pipeline_streaming.py",
               "test_specification.py", "test_model_family.py", "test_resume.py", "test_concurrent_runs.py",
-              "test_compile_kernels.py")
+              "test_warmjobs.py", "test_compile_kernels.py")
 
 
 def pytest_collection_modifyitems(items):

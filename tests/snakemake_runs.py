@@ -32,6 +32,9 @@ import tempfile
 import threading
 from pathlib import Path
 
+from bearingrqa import warmjobs
+from bearingrqa.config import export_library_path
+
 REPO = Path(__file__).resolve().parents[1]
 WORKFLOW = ("Snakefile", "workflow", "config", "notebooks", "profiles")
 
@@ -171,16 +174,43 @@ def _socket() -> str:
         return _server[2]
 
 
+# ---- one warm job server per test process, shared by its Snakemake calls' jobs (src/bearingrqa/warmjobs) --------
+_warm: tuple[int, warmjobs.WarmServer] | None = None
+
+
+def call_env(jobs: bool = True) -> dict[str, str]:
+    """The environment of a Snakemake call: the caller's, less pytest's per-test ``PYTEST_CURRENT_TEST``, with the
+    socket of this test process's warm server (started by the first call that may run ``jobs``). Each run would
+    otherwise start a server of its own (~4 CPU-s of imports); the calls' jobs match this one's environment, as
+    nothing else differs (a test that changes the environment gets its jobs run cold: the server declines them)."""
+    global _warm
+    export_library_path()  # what the Snakefile does to the call's environment (PYTHONPATH), done here first
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTEST_CURRENT_TEST", warmjobs.SERVER_VARIABLE)}
+    if not warmjobs.enabled(env):
+        return env
+    with _server_lock:
+        if jobs and (_warm is None or _warm[0] != os.getpid()):
+            server = warmjobs.WarmServer(environ=dict(env))
+            atexit.register(server.stop)
+            _warm = (os.getpid(), server)
+        path = _warm[1].socket_path() if _warm is not None and _warm[0] == os.getpid() else None
+    if path:
+        env[warmjobs.SERVER_VARIABLE] = path
+    return env
+
+
 def snakemake(args, cwd, timeout: float = 600) -> subprocess.CompletedProcess:
     """``subprocess.run([python, "-m", "snakemake", *args], cwd=cwd, capture_output=True, text=True,
-    timeout=timeout)``, forked from the warm interpreter."""
+    timeout=timeout, env=call_env())``, forked from the warm interpreter."""
     args = [str(a) for a in args]
     command = [sys.executable, "-m", "snakemake", *args]
     with tempfile.TemporaryDirectory(prefix="snakemake-call-") as tmp:
         out, err = Path(tmp, "stdout"), Path(tmp, "stderr")
         out.touch()
         err.touch()
-        request = {"cwd": str(cwd), "args": args, "env": dict(os.environ), "stdout": str(out), "stderr": str(err)}
+        dry = bool({"-n", "--dry-run", "--dryrun", "--list", "--lint", "--summary"} & set(args))
+        request = {"cwd": str(cwd), "args": args, "env": call_env(jobs=not dry), "stdout": str(out),
+                   "stderr": str(err)}
         with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as conn:
             conn.connect(_socket())
             conn.sendall((json.dumps(request) + "\n").encode())

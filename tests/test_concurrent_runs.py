@@ -15,7 +15,7 @@ from types import SimpleNamespace
 
 import pytest
 import xarray as xr
-from snakemake_runs import copy_run, snakemake
+from snakemake_runs import call_env, copy_run, snakemake
 
 from bearingrqa import runlock
 
@@ -50,7 +50,7 @@ def test_two_runs_at_once_run_each_job_once(tmp_path, small_run):
     runs = {}
     for name in ("first", "second"):
         with open(tmp_path / f"{name}.log", "w") as log:
-            runs[name] = subprocess.Popen(command, cwd=shared, stdout=log, stderr=subprocess.STDOUT)
+            runs[name] = subprocess.Popen(command, cwd=shared, stdout=log, stderr=subprocess.STDOUT, env=call_env())
     first, second = runs.values()
     ended, deadline = {}, time.monotonic() + 300
     while len(ended) < len(runs) and time.monotonic() < deadline:

@@ -5,8 +5,9 @@ Stages, lowest first: the shared modules (``bearing``, ``config``, ``config_keys
 ``_faces``, ``_bits``), then ``model`` and ``rqa`` (independent of each other), ``experiment`` (may use both: the rig
 drives the model, the pipeline runs the RQA), the analyses in the data's order — ``sensitivity`` (Table 7.10),
 ``robustness`` (chance levels and verdicts against chance), ``claims`` (the ledger decides the verdicts) — then
-``monitoring`` (a stage of its own beside them: it reads the experiment only) and ``plots``. No library module
-imports the workflow. Every import is found from the source (module level and inside functions), not by running it.
+``monitoring`` (a stage of its own beside them: it reads the experiment only) and ``plots``. ``warmjobs`` (how the
+workflow starts its rule scripts) imports no stage: its server loads them by name. No library module imports the
+workflow or Snakemake. Every import is found from the source (module level and inside functions), not by running it.
 """
 
 import ast
@@ -31,6 +32,7 @@ ALLOWED = {
     "claims": {"model", "rqa", "experiment", "sensitivity", "robustness"},
     "monitoring": {"model", "rqa", "experiment"},
     "plots": {"model", "rqa", "experiment", "sensitivity", "robustness", "claims", "monitoring"},
+    "warmjobs": set(),
 }
 PUBLIC_FACES = {
     "rqa": ["RQASettings", "rqa_window", "rqa_windows", "delay_embed", "recurrence_bits", "estimate_embedding"],

@@ -12,7 +12,7 @@ import time
 
 import xarray as xr
 import yaml
-from snakemake_runs import copy_run
+from snakemake_runs import call_env, copy_run
 
 from bearingrqa.runlock import OWNER_FILE
 
@@ -41,7 +41,7 @@ def test_killed_run_resumes_with_the_same_command(tmp_path, small_run):
     rig = yaml.safe_load((killed / "config" / "test.yaml").read_text())["rig"]
     n_windows = len(bearings) * len(rig["ric_um"]) * len(rig["speeds_hz"])
     assert len(bearings) == rig["bearings"] >= 2  # a second batch is left when the first writes its windows
-    run = subprocess.Popen(command, cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    run = subprocess.Popen(command, cwd=killed, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=call_env(),
                            start_new_session=True)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and run.poll() is None:
@@ -53,7 +53,7 @@ def test_killed_run_resumes_with_the_same_command(tmp_path, small_run):
     run.wait()
     assert len(_windows(killed)) < n_windows and list((killed / ".snakemake" / "locks").glob("*.lock"))
     assert f'"pid": {run.pid},' in (killed / OWNER_FILE).read_text()  # the killed run's lock is left behind
-    resumed = subprocess.run(command, cwd=killed, capture_output=True, text=True, timeout=300)
+    resumed = subprocess.run(command, cwd=killed, capture_output=True, text=True, timeout=300, env=call_env())
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     assert f"cleared the stale lock of PID {run.pid} (started " in resumed.stderr
     assert "that run is no longer running" in resumed.stderr and not (killed / OWNER_FILE).exists()
