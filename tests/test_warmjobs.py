@@ -4,6 +4,7 @@ run cold runs cold, and the workflow's outputs are the same warm and cold (src/b
 
 import json
 import os
+import shlex
 import subprocess
 import sys
 import textwrap
@@ -30,7 +31,8 @@ print("to stderr", file=sys.stderr)
 
 @pytest.fixture(scope="module")
 def server():
-    started = warmjobs.WarmServer()
+    """A server started as from a shell that exports what a venv's activate does (PS1, which bash drops)."""
+    started = warmjobs.WarmServer(environ=dict(os.environ, PS1="(.venv) $ ", PS2="> "))
     assert started.socket_path() is not None
     yield started
     started.stop()
@@ -102,13 +104,15 @@ def test_only_what_imports_could_not_have_read_may_differ():
     assert environment_mismatch(dict(own, NUMBA_OPT="0"), own, imports_set) == "NUMBA_OPT"
 
 
-def _parent_of(server, env, tmp_path, socket_path=None):
+def _parent_of(server, env, tmp_path, socket_path=None, through_bash=False):
     """The script's parent (the server where it ran warm, else the test: the client became the script), and what
-    the client said on stderr."""
+    the client said on stderr; ``through_bash``: the client run by bash, as Snakemake's shell runs it."""
     script = _script(tmp_path, "import os; print(os.getppid())")
     command = client_command(server, script)
     if socket_path:
         command[4] = socket_path
+    if through_bash:
+        command = ["bash", "-c", "set -euo pipefail; " + shlex.join(command)]
     proc = subprocess.run(command, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     return int(proc.stdout), proc.stderr
@@ -116,6 +120,7 @@ def _parent_of(server, env, tmp_path, socket_path=None):
 
 def test_a_job_the_server_cannot_run_as_a_cold_one_runs_cold(server, tmp_path):
     assert _parent_of(server, job_env(server), tmp_path) == (server.process.pid, "")
+    assert _parent_of(server, job_env(server), tmp_path, through_bash=True) == (server.process.pid, "")
     cold = "warm jobs: this job runs cold ({})\n"
     assert _parent_of(server, _declined(server), tmp_path) == (os.getpid(), cold.format(
         "environment differs on PYTHONPATH"))
@@ -213,8 +218,11 @@ def test_the_workflow_makes_the_same_numbers_warm_and_cold(small_run, tmp_path, 
     """The suite's small run ran warm (its log says so); its model RQA and cube made again cold are the same."""
     logs = "".join(p.read_text() for p in (small_run / ".snakemake" / "log").glob("*.log"))
     assert "warm jobs: rule scripts run in children of one warm interpreter" in logs
-    benchmark = (small_run / "results" / "benchmarks" / "model_family.tsv").read_text().splitlines()[1].split("\t")
-    assert float(benchmark[2]) > 100 and benchmark[3] == "-"  # the job's own peak RSS (MB), from wait4
+    benchmarks = {p.relative_to(small_run): p.read_text().splitlines()[1].split("\t")
+                  for p in (small_run / "results" / "benchmarks").rglob("*.tsv")}
+    assert len(benchmarks) >= 20
+    for name, row in benchmarks.items():  # every benchmarked job ran warm: its own peak RSS (MB), from wait4
+        assert float(row[2]) > 100 and row[3] == "-", (name, row)
     root = copy_run(small_run, tmp_path / "cold")
     made = ("results/model/rqa_30Hz.nc", "results/rqa/model.nc")  # model_rqa (numba kernels), model_cube
     for name in made:

@@ -51,8 +51,10 @@ PRELOAD = (
     "snakemake.script", "snakemake.iocontainers", "snakemake.logging",
 )
 # Environment variables a job may hold with other values than the server's, as nothing reads them at import: the
-# temp folder (Snakemake's tmpdir resource), what bash sets for the command it runs, and the server's own socket
-RUN_TIME_VARIABLES = frozenset({"TMPDIR", "TMP", "TEMP", "TEMPDIR", "SHLVL", "_", "PWD", "OLDPWD", SERVER_VARIABLE})
+# temp folder (Snakemake's tmpdir resource), the server's own socket, and what the non-interactive bash that runs
+# the job's command changes (it drops PS1 and PS2, which a venv's activate exports, and resets the others)
+RUN_TIME_VARIABLES = frozenset({"TMPDIR", "TMP", "TEMP", "TEMPDIR", SERVER_VARIABLE,
+                                "PS1", "PS2", "PS4", "IFS", "SHLVL", "_", "PWD", "OLDPWD", "BASHOPTS", "SHELLOPTS"})
 
 
 def preload() -> list[str]:
