@@ -243,3 +243,16 @@ def test_the_server_ends_with_its_starter_and_kills_its_jobs(server, tmp_path):
     server.process.stdin.close()  # what the starter's exit, kill -9 included, does
     assert server.process.wait(timeout=10) == 0 and _gone(job)
     assert client.wait(timeout=10) == 1  # the client says the server stopped first
+
+
+def test_a_job_dies_with_a_server_that_is_killed(tmp_path):
+    """A server of its own, killed with SIGKILL (it cannot kill its jobs): the kernel ends its job (PDEATHSIG)."""
+    own = warmjobs.WarmServer()
+    try:
+        client = subprocess.Popen(client_command(own, _script(tmp_path, SLEEPER)), cwd=tmp_path, env=job_env(own))
+        job, _ = _wait_for(tmp_path / "pids")
+        own.process.kill()
+        assert _gone(job)
+        assert client.wait(timeout=10) == 1
+    finally:
+        own.stop()

@@ -14,7 +14,8 @@ It is single-threaded (one ``selectors`` loop), so nothing holds a lock when it 
 environment differs from its own on anything but the temp folder (the imports it made would not be the job's:
 PYTHONPATH, thread counts, NUMBA_*, MPL*), and the client then runs the script cold. It kills a job's process
 group when the job's client goes away (Snakemake stopped the job), and kills every job and exits when its
-standard input closes: the Snakemake process that started it ended, however it ended (``kill -9`` included).
+standard input closes: the Snakemake process that started it ended, however it ended (``kill -9`` included). A job
+also dies with the server (``PR_SET_PDEATHSIG``), should the server itself fail.
 
 Run as ``python -m bearingrqa.warmjobs.server LISTEN_FD``: the listening socket is made by the starter
 (:mod:`bearingrqa.warmjobs`), so clients can connect while the imports are still running.
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import ctypes
 import importlib
 import io
 import os
@@ -106,11 +108,20 @@ def _exit_status(code: object) -> int:
     return 1
 
 
+def _die_with_parent() -> None:
+    """SIGKILL this process when the server dies, however it dies (prctl PR_SET_PDEATHSIG)."""
+    server = os.getppid()
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # 1: PR_SET_PDEATHSIG
+    if os.getppid() != server:  # it died before the call
+        os._exit(1)
+
+
 def run_job(request: dict, fds: list[int]) -> None:
     """In the forked child: become the job and run its script; never returns."""
     status = 1
     try:
         os.setpgid(0, 0)
+        _die_with_parent()
         signal.signal(signal.SIGINT, signal.default_int_handler)
         for target, fd in enumerate(fds):
             os.dup2(fd, target)
@@ -170,6 +181,8 @@ class Server:
                         return self.stop()
                 elif kind == "accept":
                     self.accept()
+                elif kind[1] not in self.jobs:  # an event of a job reaped earlier in this batch
+                    continue
                 elif kind[0] == "client":  # readable: the client went away before its job ended
                     self.kill(kind[1])
                 else:
@@ -260,6 +273,9 @@ class Server:
                 pass
         for pid in list(self.jobs):
             os.waitpid(pid, 0)
+        self.jobs.clear()
+        if self.listener.fileno() < 0:
+            return
         path = self.listener.getsockname()
         self.listener.close()
         if path:
@@ -273,7 +289,11 @@ def main(argv: list[str]) -> int:
     listener = socket.socket(fileno=int(argv[1]))
     env = dict(os.environ)
     preload()
-    Server(listener, env).serve()
+    server = Server(listener, env)
+    try:
+        server.serve()
+    finally:  # an error of the server itself still takes its jobs with it
+        server.stop()
     return 0
 
 
