@@ -94,6 +94,7 @@ class WarmServer:
 
     def _start(self) -> None:
         self.folder = tempfile.mkdtemp(prefix="bearingrqa-warm-")
+        atexit.register(self.stop)  # removes the folder even where the server does not start
         listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         try:
             listener.bind(os.path.join(self.folder, "socket"))
@@ -106,7 +107,6 @@ class WarmServer:
                 start_new_session=True)
         finally:
             listener.close()
-        atexit.register(self.stop)
         self._log(f"warm jobs: rule scripts run in children of one warm interpreter (pid {self.process.pid}); "
                   f"{SWITCH}=0 starts each cold")
 
@@ -141,8 +141,7 @@ def install(python_script, logger=None, environ=os.environ) -> WarmServer | None
     by the Snakefile: the library imports no Snakemake) warm; the server, or None where jobs stay cold."""
     if not enabled(environ):
         return None
-    PythonScript = python_script  # noqa: N806 - the class it patches
-    run_cold = getattr(PythonScript.execute_script, "__wrapped__", PythonScript.execute_script)
+    run_cold = getattr(python_script.execute_script, "__wrapped__", python_script.execute_script)
     server = WarmServer(logger, socket=environ.get(SERVER_VARIABLE) or None)
 
     def execute_script(self, fname, edit=False):
@@ -164,5 +163,5 @@ def install(python_script, logger=None, environ=os.environ) -> WarmServer | None
                 os.remove(usage_path)
 
     execute_script.__wrapped__ = run_cold
-    PythonScript.execute_script = execute_script
+    python_script.execute_script = execute_script
     return server

@@ -244,18 +244,15 @@ class Server:
         _, status, usage = os.wait4(pid, 0)
         self.selector.unregister(pidfd)
         os.close(pidfd)
-        if conn.fileno() >= 0:
-            try:
-                self.selector.unregister(conn)
-            except KeyError:
-                pass
-            self.reply(conn, {
-                "exit": os.WEXITSTATUS(status) if os.WIFEXITED(status) else 1,
-                "signal": os.WTERMSIG(status) if os.WIFSIGNALED(status) else 0,
-                "usage": {"max_rss_mb": usage.ru_maxrss / 1024, "cpu_s": usage.ru_utime + usage.ru_stime,
-                          "read_mb": usage.ru_inblock * 512 / 2**20, "written_mb": usage.ru_oublock * 512 / 2**20},
-            })
-            conn.close()
+        with contextlib.suppress(KeyError):  # unregistered already where the client went first (kill)
+            self.selector.unregister(conn)
+        self.reply(conn, {
+            "exit": os.WEXITSTATUS(status) if os.WIFEXITED(status) else 1,
+            "signal": os.WTERMSIG(status) if os.WIFSIGNALED(status) else 0,
+            "usage": {"max_rss_mb": usage.ru_maxrss / 1024, "cpu_s": usage.ru_utime + usage.ru_stime,
+                      "read_mb": usage.ru_inblock * 512 / 2**20, "written_mb": usage.ru_oublock * 512 / 2**20},
+        })
+        conn.close()
 
     @staticmethod
     def reply(conn: socket.socket, message: dict) -> None:
