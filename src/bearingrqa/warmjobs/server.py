@@ -11,8 +11,9 @@ status, non-daemon threads are joined and ``atexit`` handlers run before the chi
 status and resource use (``wait4``) go back to the client.
 
 It is single-threaded (one ``selectors`` loop), so nothing holds a lock when it forks. It declines a job whose
-environment differs from its own on anything but the temp folder (the imports it made would not be the job's:
-PYTHONPATH, thread counts, NUMBA_*, MPL*), and the client then runs the script cold. It kills a job's process
+environment differs from its own on anything but :data:`RUN_TIME_VARIABLES` and what its imports set (the imports
+it made would not be the job's: PYTHONPATH, thread counts, NUMBA_*, MPL*), and the client then runs the script
+cold. It kills a job's process
 group when the job's client goes away (Snakemake stopped the job), and kills every job and exits when its
 standard input closes: the Snakemake process that started it ended, however it ended (``kill -9`` included). A job
 also dies with the server (``PR_SET_PDEATHSIG``), should the server itself fail.
@@ -59,19 +60,21 @@ RUN_TIME_VARIABLES = frozenset({"TMPDIR", "TMP", "TEMP", "TEMPDIR", SERVER_VARIA
                                 "PS1", "PS2", "PS4", "IFS", "SHLVL", "_", "PWD", "OLDPWD", "BASHOPTS", "SHELLOPTS"})
 
 
-def preload() -> list[str]:
-    """Import :data:`PRELOAD` and every module of ``bearingrqa``; the names that failed to import."""
+def preload() -> None:
+    """Import :data:`PRELOAD` and every module of ``bearingrqa`` (one that fails to import is left to its jobs)."""
     import bearingrqa
 
     names = list(PRELOAD) + [m.name for m in pkgutil.walk_packages(bearingrqa.__path__, "bearingrqa.")
                              if not m.name.startswith("bearingrqa.warmjobs")]
-    failed = []
     for name in names:
-        try:
+        with contextlib.suppress(Exception):  # an optional reader's library missing: its job imports it itself
             importlib.import_module(name)
-        except Exception:  # an optional reader's library missing: the job that needs it imports it cold
-            failed.append(name)
-    return failed
+
+
+def _kill_group(pid: int) -> None:
+    """SIGKILL the process group of job ``pid`` (the job and what it started), if it is still there."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(pid, signal.SIGKILL)
 
 
 def environment_mismatch(job_env: dict[str, str], own_env: dict[str, str],
@@ -178,7 +181,7 @@ class Server:
                 kind = key.data
                 if kind == "starter":
                     if not os.read(0, 4096):
-                        return self.stop()
+                        return  # the starter is gone: main() stops
                 elif kind == "accept":
                     self.accept()
                 elif kind[1] not in self.jobs:  # an event of a job reaped earlier in this batch
@@ -232,10 +235,7 @@ class Server:
             os.close(pidfd)
 
     def kill(self, pid: int) -> None:
-        try:
-            os.killpg(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+        _kill_group(pid)
         conn, _ = self.jobs[pid]
         self.selector.unregister(conn)
 
@@ -263,16 +263,10 @@ class Server:
 
     def stop(self) -> None:
         """Kill the jobs still running; remove the socket and its folder (the starter's atexit may never run)."""
-        for pid in list(self.jobs):
-            try:
-                os.killpg(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        for pid in list(self.jobs):
+        for pid in self.jobs:
+            _kill_group(pid)
+        for pid in self.jobs:
             os.waitpid(pid, 0)
-        self.jobs.clear()
-        if self.listener.fileno() < 0:
-            return
         path = self.listener.getsockname()
         self.listener.close()
         if path:
