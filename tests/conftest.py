@@ -36,8 +36,9 @@ def small_run(tmp_path_factory) -> Path:
 # first jobs (with cold caches, as in a clean clone, test_report_single.py then finds the kernels it shares with the
 # small run compiled), and with test_report_kernel.py, which mostly waits, while the small run can use the second
 # core. The files that start from the small run come once it is built, before the many short files that even out
-# the end.
-SLOW_FIRST = ("test_report.py", "test_invalidation.py", "test_report_kernel.py", "test_formats.py",
+# the end. test_slurm.py (its real SLURM run only where BEARINGRQA_SLURM_TEST=1, as in `.ci/run`) comes second: its
+# cluster mostly waits on SLURM's status polls, beside the small run it then compares with.
+SLOW_FIRST = ("test_report.py", "test_slurm.py", "test_invalidation.py", "test_report_kernel.py", "test_formats.py",
               "test_experiment_workflow.py", "test_report_single.py", "test_model.py", "test_pipeline_streaming.py",
               "test_specification.py", "test_model_family.py", "test_resume.py", "test_concurrent_runs.py",
               "test_warmjobs.py", "test_compile_kernels.py")

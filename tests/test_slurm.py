@@ -2,7 +2,8 @@
 
 The real run (tests/slurm/run_slurm_test.sh) installs and starts slurmctld, slurmd and munged as root, so it
 runs only where that is allowed: as root, with apt-get, and when asked for with BEARINGRQA_SLURM_TEST=1
-(`.ci/run` sets it). Otherwise it is skipped with the reason. BEARINGRQA_SLURM_TEST=0 skips it everywhere.
+(`.ci/run` sets it for the README's test command, so it runs beside the other tests). Otherwise it is skipped with
+the reason. BEARINGRQA_SLURM_TEST=0 skips it everywhere.
 """
 
 import os
@@ -17,6 +18,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 SCRIPT = REPO / "tests" / "slurm" / "run_slurm_test.sh"
+COMPARE = REPO / "tests" / "slurm" / "compare_cubes.py"
 RUNS_CODE = ("script:", "shell:", "run:", "notebook:", "wrapper:")
 
 
@@ -79,14 +81,27 @@ def _why_not_real_run():
 
 
 @pytest.mark.skipif(_why_not_real_run() is not None, reason=_why_not_real_run() or "")
-def test_real_slurm_run_matches_local_run():
+def test_real_slurm_run_matches_local_run(request, tmp_path):
     """Small config (config/test.yaml, results/rqa/experiment.nc) through `--executor slurm` on a one-node
-    cluster equals the local run, number for number; the daemons are gone afterwards."""
-    env = dict(os.environ, BEARINGRQA_VENV=sys.prefix)  # the venv running pytest has snakemake and the plugin
-    proc = subprocess.run(["bash", str(SCRIPT)], cwd=REPO, env=env, capture_output=True, text=True, timeout=900)
-    out = proc.stdout + proc.stderr
+    cluster equals the local run, number for number; the daemons are gone afterwards. The local run is the tests'
+    shared small run (the same config, run with the default profile): the SLURM run starts first, and mostly waits
+    on SLURM's status polls while the small run is built or read."""
+    cube = tmp_path / "slurm_experiment.nc"
+    # the venv running pytest has snakemake and the plugin
+    env = dict(os.environ, BEARINGRQA_VENV=sys.prefix, SLURM_CUBE_OUT=str(cube))
+    proc = subprocess.Popen(["bash", str(SCRIPT)], cwd=REPO, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        local = request.getfixturevalue("small_run") / "results" / "rqa" / "experiment.nc"
+        out, _ = proc.communicate(timeout=900)
+    finally:
+        if proc.poll() is None:
+            proc.terminate()  # the script's trap stops the daemons
+            proc.communicate(timeout=60)
     assert proc.returncode == 0, out[-6000:]
-    assert "cubes identical" in out and "PASSED" in out, out[-3000:]
+    assert "PASSED (SLURM run" in out, out[-3000:]
+    compared = subprocess.run([sys.executable, str(COMPARE), str(cube), str(local)], capture_output=True, text=True)
+    assert compared.returncode == 0 and "cubes identical" in compared.stdout, compared.stdout + compared.stderr
     for daemon in ("slurmctld", "slurmd", "munged"):
         left = subprocess.run(["pgrep", "-f", f"{daemon} .*bearingrqa-slurm"], capture_output=True, text=True)
         assert left.stdout.strip() == "", f"{daemon} still running: {left.stdout}"

@@ -9,6 +9,8 @@
 #
 # Needs: root, apt-get (Debian 12), the project's venv (default: <repo>/.venv, or $BEARINGRQA_VENV).
 # Usage: tests/slurm/run_slurm_test.sh        (exit 0 = passed). Keep the temp dir: KEEP_SLURM_TMP=1.
+# SLURM_CUBE_OUT=PATH: no local run; the SLURM run's cube is copied to PATH for the caller to compare
+# (tests/test_slurm.py compares it with the tests' shared small run, tests/slurm/compare_cubes.py).
 set -euo pipefail
 
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -145,7 +147,9 @@ done
 log "sinfo: node $HOST idle"
 
 # ---- 5. two copies of the repository: one for SLURM, one local -----------------------------------------
-for copy in slurm local; do
+COPIES=(slurm local)
+[[ -n "${SLURM_CUBE_OUT:-}" ]] && COPIES=(slurm)  # the caller has the local run
+for copy in "${COPIES[@]}"; do
     rsync -a --delete --exclude results --exclude .snakemake --exclude logs --exclude .venv \
         "$REPO/" "$WORK/$copy/"
 done
@@ -155,9 +159,11 @@ export PATH="$VENV/bin:$PATH"
 # keeps the default (a bearing's recordings per job), so the comparison also shows batching changes no number
 printf 'experiment:\n  batch: recording\n' > "$WORK/slurm/config/per_recording.yaml"
 log "SLURM run: $TARGET (config/test.yaml, one recording per batch)"
+# PYTHONPATH: the library of the checkout under test (its copies are the same files), so that both runs share its
+# numba cache with the tests that run beside them instead of each compiling the kernels again.
 # --cores: the width of a group job may not exceed this node's CPUs (the profile's 4 is for real nodes).
 # timeout: a hung run must not hang CI; the trap still stops the daemons.
-( cd "$WORK/slurm" && PYTHONPATH="$WORK/slurm/src" timeout --kill-after=20 "${SLURM_TEST_TIMEOUT_S:-480}" \
+( cd "$WORK/slurm" && PYTHONPATH="$REPO/src" timeout --kill-after=20 "${SLURM_TEST_TIMEOUT_S:-480}" \
     "$SNAKEMAKE" "$TARGET" --cores "$CPUS" \
     --workflow-profile profiles/slurm --executor slurm \
     --slurm-status-command squeue --slurm-no-account --slurm-init-seconds-before-status-checks 2 \
@@ -169,34 +175,18 @@ SUBMITTED=$(grep -c "has been submitted with SLURM jobid" "$WORK/slurm.log" || t
 log "SLURM run done: $SUBMITTED SLURM jobs submitted"
 (( SUBMITTED > 0 )) || { echo "no job went through SLURM" >&2; exit 1; }
 
+if [[ -n "${SLURM_CUBE_OUT:-}" ]]; then  # the caller compares the SLURM cube with a local run of its own
+    cp "$WORK/slurm/$TARGET" "$SLURM_CUBE_OUT"
+    log "PASSED (SLURM run; its cube is $SLURM_CUBE_OUT, for the caller to compare)"
+    exit 0
+fi
 log "local run: $TARGET (config/test.yaml)"
-( cd "$WORK/local" && PYTHONPATH="$WORK/local/src" timeout --kill-after=20 "${SLURM_TEST_TIMEOUT_S:-480}" \
+( cd "$WORK/local" && PYTHONPATH="$REPO/src" timeout --kill-after=20 "${SLURM_TEST_TIMEOUT_S:-480}" \
     "$SNAKEMAKE" "$TARGET" -j "$CPUS" \
     --configfile config/test.yaml ) > "$WORK/local.log" 2>&1 \
     || { tail -n 60 "$WORK/local.log"; echo "local run failed" >&2; exit 1; }
 log "local run done"
 
 # ---- 6. the two cubes must hold identical numbers ----------------------------------------------------
-"$PY" - "$WORK/slurm/$TARGET" "$WORK/local/$TARGET" <<'EOF'
-import sys
-
-import numpy as np
-import xarray as xr
-
-a, b = (xr.load_dataset(p) for p in sys.argv[1:3])
-assert set(a.data_vars) == set(b.data_vars), (sorted(a.data_vars), sorted(b.data_vars))
-assert set(a.coords) == set(b.coords), (sorted(a.coords), sorted(b.coords))
-for name in list(a.coords) + list(a.data_vars):
-    x, y = a[name], b[name]
-    assert x.dims == y.dims and x.shape == y.shape, name
-    if x.dtype.kind in "fc":
-        assert np.array_equal(x.values, y.values, equal_nan=True), f"{name} differs"
-    else:
-        assert np.array_equal(x.values, y.values), f"{name} differs"
-assert a.equals(b), "datasets differ"
-# attributes too (provenance, data source) — none may legitimately differ between the two runs
-diff = {k for k in set(a.attrs) | set(b.attrs) if str(a.attrs.get(k)) != str(b.attrs.get(k))}
-assert not diff, f"attributes differ: {sorted(diff)}"
-print(f"cubes identical: {dict(a.sizes)}, {len(a.data_vars)} variables")
-EOF
+"$PY" "$REPO/tests/slurm/compare_cubes.py" "$WORK/slurm/$TARGET" "$WORK/local/$TARGET"
 log "PASSED (SLURM == local)"
