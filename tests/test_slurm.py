@@ -86,18 +86,19 @@ def test_real_slurm_run_matches_local_run(request, tmp_path):
     cluster equals the local run, number for number; the daemons are gone afterwards. The local run is the tests'
     shared small run (the same config, run with the default profile): the SLURM run starts first, and mostly waits
     on SLURM's status polls while the small run is built or read."""
-    cube = tmp_path / "slurm_experiment.nc"
+    cube, log = tmp_path / "slurm_experiment.nc", tmp_path / "slurm_test.log"
     # the venv running pytest has snakemake and the plugin
     env = dict(os.environ, BEARINGRQA_VENV=sys.prefix, SLURM_CUBE_OUT=str(cube))
-    proc = subprocess.Popen(["bash", str(SCRIPT)], cwd=REPO, env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
+    with open(log, "w") as sink:  # a file, not a pipe: nothing reads it while the test waits for the small run
+        proc = subprocess.Popen(["bash", str(SCRIPT)], cwd=REPO, env=env, stdout=sink, stderr=subprocess.STDOUT)
     try:
         local = request.getfixturevalue("small_run") / "results" / "rqa" / "experiment.nc"
-        out, _ = proc.communicate(timeout=900)
+        proc.wait(timeout=900)
     finally:
         if proc.poll() is None:
             proc.terminate()  # the script's trap stops the daemons
-            proc.communicate(timeout=60)
+            proc.wait(timeout=60)
+    out = log.read_text()
     assert proc.returncode == 0, out[-6000:]
     assert "PASSED (SLURM run" in out, out[-3000:]
     compared = subprocess.run([sys.executable, str(COMPARE), str(cube), str(local)], capture_output=True, text=True)
